@@ -21,11 +21,7 @@ pub fn check(expected: f64, file: &Path, alpha: f64) -> ExitCode {
         Ok(r) => r,
         Err(e) => return bad_input(format!("{}: {e}", file.display())),
     };
-    let verdict = match report.verdict {
-        Verdict::Pass => "PASS",
-        _ => "FAIL",
-    };
-    println!("verdict: {verdict}");
+    println!("verdict: {}", report.verdict);
     println!("p-value: {:.6e}", report.p_value);
     if let Some(t) = report.tests.first() {
         println!(

@@ -34,13 +34,46 @@ use serde::Serialize;
 use std::fmt;
 use thiserror::Error;
 
-/// What a gate concluded.
-#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+/// What a gate concluded: one of four, each with its reason where it has one.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Verdict {
+    /// The test could have failed (it had the power it states) and did not.
     Pass,
+    /// The estimate differs from the expected value by more than chance allows at α.
     Fail,
+    /// The test cannot decide: too little power, too few contributions, or a diagnosis
+    /// (heavy tails) that makes its interval invalid; the reason says what would settle it.
+    Inconclusive,
+    /// The estimator cannot see the scene through the sensor.
     NotApplicable,
+}
+
+impl Verdict {
+    /// The word a person reads: `PASS`, `FAIL`, `INCONCLUSIVE`, `NOT APPLICABLE`.
+    pub fn word(self) -> &'static str {
+        match self {
+            Verdict::Pass => "PASS",
+            Verdict::Fail => "FAIL",
+            Verdict::Inconclusive => "INCONCLUSIVE",
+            Verdict::NotApplicable => "NOT APPLICABLE",
+        }
+    }
+    /// The short lower-case label of tables: `pass`, `FAIL`, `inconclusive`, `n/a`.
+    pub fn label(self) -> &'static str {
+        match self {
+            Verdict::Pass => "pass",
+            Verdict::Fail => "FAIL",
+            Verdict::Inconclusive => "inconclusive",
+            Verdict::NotApplicable => "n/a",
+        }
+    }
+}
+
+impl fmt::Display for Verdict {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.word())
+    }
 }
 
 /// How a gate samples and at what family-wise level it rejects.
@@ -91,12 +124,7 @@ impl GateReport {
 
 impl fmt::Display for GateReport {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let verdict = match self.verdict {
-            Verdict::Pass => "PASS",
-            Verdict::Fail => "FAIL",
-            Verdict::NotApplicable => "NOT APPLICABLE",
-        };
-        write!(f, "{} on {}: {verdict}", self.estimator, self.sensor)?;
+        write!(f, "{} on {}: {}", self.estimator, self.sensor, self.verdict)?;
         if let Some(reason) = &self.reason {
             write!(f, ": {reason}")?;
         } else if let [test] = self.tests.as_slice() {

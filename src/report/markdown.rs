@@ -10,6 +10,7 @@ fn verdict(c: &CaseOutcome) -> &'static str {
     match c.verdict {
         Verdict::Pass => "pass",
         Verdict::Fail => "**FAIL**",
+        Verdict::Inconclusive => "*inconclusive*",
         Verdict::NotApplicable => "n/a",
     }
 }
@@ -83,9 +84,10 @@ pub fn render(report: &Report, plots: &[((String, usize), Vec<String>)]) -> Stri
     );
     let _ = writeln!(
         out,
-        "**{} passed, {} failed, {} not applicable{}.**\n",
+        "**{} passed, {} failed, {} inconclusive, {} not applicable{}.**\n",
         t.pass,
         t.fail,
+        t.inconclusive,
         t.not_applicable,
         if t.not_run > 0 {
             format!(", {} not run", t.not_run)
@@ -130,6 +132,7 @@ pub fn render(report: &Report, plots: &[((String, usize), Vec<String>)]) -> Stri
         {
             let what = match c.verdict {
                 Verdict::Fail => "fails",
+                Verdict::Inconclusive => "is inconclusive",
                 Verdict::NotApplicable => "does not apply",
                 Verdict::Pass => "passes",
             };

@@ -22,6 +22,7 @@ use std::path::{Path, PathBuf};
 pub struct Tally {
     pub pass: usize,
     pub fail: usize,
+    pub inconclusive: usize,
     pub not_applicable: usize,
     pub not_run: usize,
 }
@@ -56,6 +57,7 @@ impl Report {
             match c.verdict {
                 Verdict::Pass => tally.pass += 1,
                 Verdict::Fail => tally.fail += 1,
+                Verdict::Inconclusive => tally.inconclusive += 1,
                 Verdict::NotApplicable => tally.not_applicable += 1,
             }
         }

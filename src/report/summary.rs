@@ -31,11 +31,11 @@ pub fn table(report: &Report) -> String {
             ),
             (e, _, _) => fmt_number(e, 7),
         };
-        let (p, verdict) = match c.verdict {
-            Verdict::Pass => (format!("{:.2e}", c.p_value), "pass"),
-            Verdict::Fail => (format!("{:.2e}", c.p_value), "FAIL"),
-            Verdict::NotApplicable => ("—".into(), "n/a"),
+        let p = match c.verdict {
+            Verdict::NotApplicable => "—".into(),
+            _ => format!("{:.2e}", c.p_value),
         };
+        let verdict = c.verdict.label();
         let _ = writeln!(
             out,
             "{:<30} {:<18} {:<22} {:>26} {:>12} {:>10}  {verdict}",
@@ -46,7 +46,7 @@ pub fn table(report: &Report) -> String {
             fmt_number(Some(c.expected), 7),
             p
         );
-        if c.verdict == Verdict::Fail {
+        if matches!(c.verdict, Verdict::Fail | Verdict::Inconclusive) {
             if let Some(r) = &c.reason {
                 let _ = writeln!(out, "    {r}");
             }
@@ -55,9 +55,10 @@ pub fn table(report: &Report) -> String {
     let t = &report.tally;
     let _ = writeln!(
         out,
-        "{} passed, {} failed, {} not applicable{}{}",
+        "{} passed, {} failed, {} inconclusive, {} not applicable{}{}",
         t.pass,
         t.fail,
+        t.inconclusive,
         t.not_applicable,
         if t.not_run > 0 {
             format!(", {} not run", t.not_run)
