@@ -73,4 +73,5 @@ pub mod scene;
 pub mod sensors;
 pub mod space;
 pub mod stats;
+pub mod study;
 pub mod suite;

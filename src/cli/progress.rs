@@ -1,7 +1,8 @@
 //! The progress bar (indicatif) drawn while a run samples; hidden when stderr is not a
 //! terminal.
 
-use crate::suite::{CaseOutcome, Observer};
+use crate::gate::CaseOutcome;
+use crate::suite::Observer;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
 use std::sync::atomic::{AtomicU64, Ordering};

@@ -1,13 +1,16 @@
-//! Running an estimator over a plan: per-measurement accumulators, non-finite counts,
-//! wall time and the configuration's diagnostics.
+//! Running an estimator over a plan: one batch at a time ([`sample_batch`], the unit of
+//! parallel work, of sharding and of every fold), and a whole plan ([`estimate`]):
+//! per-measurement accumulators, non-finite counts, wall time and the configuration's
+//! diagnostics. Both fold finished batches in batch order, so a plan gives the same bits
+//! here and in the study engine that runs replicas of it ([`crate::study`]).
 
 use super::estimator::{Applicability, Estimator};
 use super::splats::Splats;
-use crate::runner::{self, Plan, RunError};
+use crate::runner::{self, Batch, Plan, RunError, Tally};
 use crate::scene::Scene;
 use crate::sensors::{Sensor, SensorError};
 use crate::stats::Accumulator;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::time::Instant;
 use thiserror::Error;
@@ -94,7 +97,59 @@ pub enum EstimateError {
     Run(#[from] RunError),
 }
 
-/// Runs `plan` (deterministic for any thread count, see [`crate::runner`]).
+/// What one batch leaves behind (what a shard writes out, batch by batch).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BatchTally {
+    /// One accumulator per measurement (and bounce term), over the batch's samples.
+    pub values: Vec<Accumulator>,
+    /// Contributions sent to a measurement that does not exist.
+    pub misplaced: u64,
+    /// Time one thread spent on the batch.
+    pub seconds: f64,
+}
+
+impl Tally for BatchTally {
+    fn merge(&mut self, other: &Self) {
+        self.values.merge(&other.values);
+        self.misplaced += other.misplaced;
+        self.seconds += other.seconds;
+    }
+}
+
+/// A batch's index, sample count and tally.
+pub type BatchRecord = Batch<BatchTally>;
+
+/// Samples batch `b` of `plan` from the runner's stream for that batch, and times it.
+pub fn sample_batch(
+    scene: &Scene,
+    sensor: &dyn Sensor,
+    estimator: &dyn Estimator,
+    plan: &Plan,
+    b: u64,
+) -> BatchRecord {
+    let (n, terms) = (sensor.measurements(), estimator.terms().max(1));
+    let start = Instant::now();
+    let mut rng = runner::batch_rng(plan.seed, b);
+    let mut splats = Splats::new(n, terms);
+    let samples = plan.batch_len(b);
+    for _ in 0..samples {
+        splats.begin();
+        estimator.sample(scene, sensor, &mut rng, &mut splats);
+        splats.end();
+    }
+    Batch {
+        index: b,
+        samples,
+        tally: BatchTally {
+            values: splats.finish(),
+            misplaced: splats.misplaced(),
+            seconds: start.elapsed().as_secs_f64(),
+        },
+    }
+}
+
+/// Runs `plan` (deterministic for any thread count, see [`crate::runner`]): its batches
+/// ([`sample_batch`]) folded in batch order.
 pub fn estimate(
     scene: &Scene,
     sensor: &dyn Sensor,
@@ -110,26 +165,38 @@ pub fn estimate(
         });
     }
     let terms = estimator.terms().max(1);
-    let n = sensor.measurements();
     let start = Instant::now();
-    let splats = runner::run(
-        plan,
-        || Splats::new(n, terms),
-        |rng, splats: &mut Splats| {
-            splats.begin();
-            estimator.sample(scene, sensor, rng, splats);
-            splats.end();
+    let batches = plan.shard_batches(runner::Shard::WHOLE)?;
+    let mut total = BatchTally {
+        values: vec![Accumulator::new(); sensor.measurements() * terms],
+        misplaced: 0,
+        seconds: 0.0,
+    };
+    let mut samples = 0;
+    let mut first = true;
+    runner::in_order(
+        batches,
+        runner::BATCHES_IN_FLIGHT,
+        |&b| sample_batch(scene, sensor, estimator, plan, b),
+        |_, batch| {
+            samples += batch.samples;
+            if first {
+                total = batch.tally;
+                first = false;
+            } else {
+                total.merge(&batch.tally);
+            }
         },
-    )?;
-    let seconds = start.elapsed().as_secs_f64();
+        &|| false,
+    );
     Ok(Estimate {
         estimator: estimator.name(),
         sensor: sensor.name(),
         terms,
-        values: splats.finish(),
-        samples: splats.samples(),
-        seconds,
+        values: total.values,
+        samples,
+        seconds: start.elapsed().as_secs_f64(),
         diagnostics: estimator.diagnostics(scene, sensor),
-        misplaced: splats.misplaced(),
+        misplaced: total.misplaced,
     })
 }

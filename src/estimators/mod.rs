@@ -22,7 +22,9 @@ mod splats;
 mod walk;
 
 pub use directions::{BsdfSampling, DirectionSampler, UniformProjected};
-pub use estimate::{estimate, Diagnostic, Estimate, EstimateError};
+pub use estimate::{
+    estimate, sample_batch, BatchRecord, BatchTally, Diagnostic, Estimate, EstimateError,
+};
 pub use estimator::{path_rng, Applicability, Estimator, MeasurementEstimator, PerMeasurement};
 pub use lights::{ByArea, BySolidAngle, EmitterSampling};
 pub use mis::{Balance, Heuristic, Power};

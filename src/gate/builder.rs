@@ -8,7 +8,7 @@
 
 use super::{
     check_estimator, compare_estimators, compare_with_plans, plan_comparison, plan_for_bias,
-    BiasPlan, Comparison, GateConfig, GateError, GateReport,
+    Comparison, GateConfig, GateError, GatePlan, GateReport,
 };
 use crate::estimators::Estimator;
 use crate::runner::Plan;
@@ -86,7 +86,7 @@ impl<'a> Gate<'a> {
     }
 
     /// The budget for `estimator`: fixed, or planned from a pilot.
-    pub fn plan(&self, estimator: &dyn Estimator) -> Result<BiasPlan, GateError> {
+    pub fn plan(&self, estimator: &dyn Estimator) -> Result<GatePlan, GateError> {
         match self.samples {
             None => plan_for_bias(
                 self.scene,
@@ -100,14 +100,12 @@ impl<'a> Gate<'a> {
                 self.pilot_samples,
                 self.max_samples,
             ),
-            Some(n) => Ok(BiasPlan {
+            Some(n) => Ok(GatePlan {
                 config: GateConfig {
                     plan: Plan::new(self.seed, n),
                     alpha: self.alpha,
                 },
-                relative_bias: self.relative_bias,
-                relative_std_dev: f64::NAN,
-                power: f64::NAN,
+                bias: None,
             }),
         }
     }

@@ -4,7 +4,7 @@
 
 use super::holm_family;
 use super::{GateConfig, GateError, Verdict};
-use crate::estimators::{estimate, Applicability, Estimate, Estimator};
+use crate::estimators::{Applicability, Estimate, Estimator};
 use crate::runner::Plan;
 use crate::scene::Scene;
 use crate::sensors::Sensor;
@@ -41,11 +41,6 @@ impl fmt::Display for Comparison {
     }
 }
 
-/// The seed of the second estimator's run: a different stream, so the runs are independent.
-pub(crate) fn second_seed(seed: u64) -> u64 {
-    seed ^ 0x5DEE_CE66_D1CE_5EED
-}
-
 /// Runs `a` and `b` on independent streams with the same plan and tests each measurement
 /// for equal means (Welch's t test, Welch–Satterthwaite degrees of freedom), Holm over
 /// the measurements at family-wise level `config.alpha`.
@@ -57,7 +52,7 @@ pub fn compare_estimators(
     config: &GateConfig,
 ) -> Result<Comparison, GateError> {
     let plan_b = Plan {
-        seed: second_seed(config.plan.seed),
+        seed: crate::runner::seed::second(config.plan.seed),
         ..config.plan
     };
     compare_with_plans(scene, sensor, a, b, &config.plan, &plan_b, config.alpha)
@@ -88,8 +83,8 @@ pub fn compare_with_plans(
             return Ok(not_applicable(format!("{}: {reason}", e.name())));
         }
     }
-    let ea = estimate(scene, sensor, a, plan_a)?;
-    let eb = estimate(scene, sensor, b, plan_b)?;
+    let ea = super::run_plan(scene, sensor, a, plan_a, alpha)?;
+    let eb = super::run_plan(scene, sensor, b, plan_b, alpha)?;
     judge_pair(&ea, &eb, alpha)
 }
 

@@ -19,17 +19,20 @@
 
 mod builder;
 mod compare;
+mod outcome;
 mod plan;
 
 pub use builder::Gate;
 pub use compare::{compare_estimators, compare_with_plans, Comparison};
-pub use plan::{plan_comparison, plan_for_bias, BiasPlan, ComparisonPlan};
+pub use outcome::{CaseOutcome, JobLabels, MeasurementOutcome, SLOPE_LEVEL};
+pub use plan::{plan_comparison, plan_for_bias, ComparisonPlan, GatePlan};
 
-use crate::estimators::{estimate, Applicability, Estimate, EstimateError, Estimator};
+use crate::estimators::{Applicability, Estimate, EstimateError, Estimator};
 use crate::runner::Plan;
 use crate::scene::Scene;
 use crate::sensors::Sensor;
 use crate::stats::{holm_bonferroni, one_sample_t_test, OneSampleResult, StatsError};
+use crate::study::{drive, Budget, Job, JobPlan, Live, StudyError};
 use serde::Serialize;
 use std::fmt;
 use thiserror::Error;
@@ -94,6 +97,8 @@ pub enum GateError {
     Estimate(#[from] EstimateError),
     #[error(transparent)]
     Stats(#[from] StatsError),
+    #[error(transparent)]
+    Study(#[from] StudyError),
 }
 
 /// The result of [`check_estimator`].
@@ -171,8 +176,50 @@ pub fn check_estimator(
             tests: Vec::new(),
         });
     }
-    let est = estimate(scene, sensor, estimator, &config.plan)?;
+    let est = run_plan(scene, sensor, estimator, &config.plan, config.alpha)?;
     judge(est, expected, config.alpha)
+}
+
+/// Samples `plan` through the study engine as a job of one replica.
+pub(crate) fn run_plan(
+    scene: &Scene,
+    sensor: &dyn Sensor,
+    estimator: &dyn Estimator,
+    plan: &Plan,
+    alpha: f64,
+) -> Result<Estimate, GateError> {
+    sensor.validate(scene).map_err(EstimateError::from)?;
+    let name = estimator.name();
+    let job = Job {
+        name: &name,
+        scene,
+        sensor,
+        estimator,
+        expected: &[],
+        budget: Budget::Samples(plan.samples),
+        alpha,
+        replicas: 1,
+        batch_size: Some(plan.batch_size),
+        seed: plan.seed,
+    };
+    let start = std::time::Instant::now();
+    let clock = || start.elapsed().as_secs_f64();
+    let sampled = drive(&job, &JobPlan::single(*plan), &mut Live::new(&job), &clock)?;
+    let mut est = sampled.estimate(&job).unwrap_or_else(|| Estimate {
+        estimator: name.clone(),
+        sensor: sensor.name(),
+        terms: estimator.terms().max(1),
+        values: vec![
+            crate::stats::Accumulator::new();
+            sensor.measurements() * estimator.terms().max(1)
+        ],
+        samples: 0,
+        seconds: 0.0,
+        diagnostics: estimator.diagnostics(scene, sensor),
+        misplaced: 0,
+    });
+    est.seconds = clock();
+    Ok(est)
 }
 
 /// Tests a finished estimate against `expected` at family-wise level `alpha`.

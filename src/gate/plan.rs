@@ -5,31 +5,33 @@
 
 use super::{GateConfig, GateError};
 use crate::estimators::{estimate, Estimator};
-use crate::runner::Plan;
+use crate::runner::{seed, Plan};
 use crate::scene::Scene;
 use crate::sensors::Sensor;
 use crate::stats::{power, samples_to_detect};
+use crate::study::{plan_bias, BiasPlan};
 use serde::Serialize;
 
-/// A plan that detects a relative bias with a stated power.
+/// A gate's plan: the sampling plan and level, and what its budget was planned for.
 #[derive(Clone, Copy, Debug, Serialize)]
-pub struct BiasPlan {
+pub struct GatePlan {
     pub config: GateConfig,
-    /// The relative bias the plan is made to detect.
-    pub relative_bias: f64,
-    /// The largest per-sample relative standard deviation over the measurements, from
-    /// the pilot (for a comparison, that of the difference of one sample of each
-    /// estimator, `√(σₐ² + σ_b²)/|μ|`).
-    pub relative_std_dev: f64,
-    /// The probability that the gate rejects a bias of `relative_bias` in the measurement
-    /// with the largest relative standard deviation (Bonferroni level `α/m` per value).
-    pub power: f64,
+    /// The pilot's plan (`None` for a fixed budget).
+    pub bias: Option<BiasPlan>,
 }
 
-/// Runs a pilot of `pilot_samples` (on a stream of its own, so the gate's own samples stay
-/// independent of the choice of their number) and returns the plan whose gate rejects a
-/// relative bias `relative_bias` of any one value with probability at least `power`, at
-/// family-wise level `alpha`, capped at `max_samples`.
+impl GatePlan {
+    /// The power the plan reaches against its bias (`NaN` for a fixed budget).
+    pub fn power(&self) -> f64 {
+        self.bias.map_or(f64::NAN, |b| b.power)
+    }
+}
+
+/// Runs a pilot of `pilot_samples` (on a stream of its own, [`seed::pilot`], so the
+/// gate's own samples stay independent of the choice of their number) and returns the
+/// plan whose gate rejects a relative bias `relative_bias` of any one value with
+/// probability at least `power`, at family-wise level `alpha`, capped at `max_samples`
+/// ([`plan_bias`]).
 #[allow(clippy::too_many_arguments)]
 pub fn plan_for_bias(
     scene: &Scene,
@@ -42,49 +44,26 @@ pub fn plan_for_bias(
     seed: u64,
     pilot_samples: u64,
     max_samples: u64,
-) -> Result<BiasPlan, GateError> {
-    let pilot = estimate(
+) -> Result<GatePlan, GateError> {
+    let bias = plan_bias(
         scene,
         sensor,
         estimator,
-        &Plan::new(pilot_seed(seed), pilot_samples),
-    )?;
-    let m = expected.len().max(1);
-    let per_value_alpha = alpha / m as f64;
-    let relative_std_dev = pilot
-        .values
-        .iter()
-        .zip(expected)
-        .filter(|(_, &e)| e != 0.0)
-        .map(|(acc, &e)| acc.std_dev() / e.abs())
-        .fold(0.0, f64::max);
-    let samples = samples_to_detect(
+        expected,
         relative_bias,
-        relative_std_dev,
-        per_value_alpha,
+        alpha,
         target_power,
-    )?
-    .min(max_samples)
-    .max(2);
-    let achieved = power(
-        relative_bias,
-        relative_std_dev / (samples as f64).sqrt(),
-        per_value_alpha,
+        seed::pilot(seed),
+        pilot_samples,
+        max_samples,
     )?;
-    Ok(BiasPlan {
+    Ok(GatePlan {
         config: GateConfig {
-            plan: Plan::new(seed, samples),
+            plan: Plan::new(seed, bias.samples),
             alpha,
         },
-        relative_bias,
-        relative_std_dev,
-        power: achieved,
+        bias: Some(bias),
     })
-}
-
-/// The seed of a pilot: a stream of its own.
-fn pilot_seed(seed: u64) -> u64 {
-    seed ^ 0x9110_7000_0000_0001
 }
 
 /// The budget of a comparison ([`super::compare_with_plans`]): a plan per estimator.
@@ -127,13 +106,13 @@ pub fn plan_comparison(
         scene,
         sensor,
         a,
-        &Plan::new(pilot_seed(seed), pilot_samples),
+        &Plan::new(seed::pilot(seed), pilot_samples),
     )?;
     let pb = estimate(
         scene,
         sensor,
         b,
-        &Plan::new(pilot_seed(seed) ^ 0xB, pilot_samples),
+        &Plan::new(seed::second_pilot(seed), pilot_samples),
     )?;
     if pa.values.len() != pb.values.len() {
         return Err(GateError::ExpectedCount {
@@ -186,7 +165,7 @@ pub fn plan_comparison(
     let achieved = power(relative_bias, relative_std_error, per_value_alpha)?;
     Ok(ComparisonPlan {
         a: Plan::new(seed, na),
-        b: Plan::new(super::compare::second_seed(seed), nb),
+        b: Plan::new(seed::second(seed), nb),
         alpha,
         relative_bias,
         relative_std_error,

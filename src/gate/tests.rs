@@ -52,7 +52,7 @@ fn the_planned_gate_passes_the_correct_estimator_and_rejects_a_half_percent_bias
         10_000_000,
     )
     .unwrap();
-    assert!(plan.power >= 0.99, "{plan:?}");
+    assert!(plan.power() >= 0.99, "{plan:?}");
     let good = check_estimator(furnace.scene(), &meter, &pt, &expected, &plan.config).unwrap();
     assert!(good.passed(), "{good}");
     let bad = PerMeasurement(Biased {

@@ -3,7 +3,7 @@
 use super::format::{fmt_number, fmt_seconds};
 use super::Report;
 use crate::gate::Verdict;
-use crate::suite::{CaseOutcome, SLOPE_LEVEL};
+use crate::gate::{CaseOutcome, SLOPE_LEVEL};
 use std::fmt::Write;
 
 fn verdict(c: &CaseOutcome) -> &'static str {
@@ -126,6 +126,26 @@ pub fn render(report: &Report, plots: &[((String, usize), Vec<String>)]) -> Stri
             let _ = writeln!(out, "{}", row(c));
         }
         let _ = writeln!(out);
+        for c in rows.iter() {
+            if let Some(b) = &c.bias_plan {
+                let _ = writeln!(
+                    out,
+                    "- `{}`: bias budget: {} samples planned to reject a relative bias of {} with power {} (a pilot of {} samples measured a relative σ of {}); {}power reached {:.3}.",
+                    c.estimator,
+                    b.samples,
+                    fmt_number(Some(b.relative_bias), 3),
+                    b.target_power,
+                    b.pilot_samples,
+                    fmt_number(Some(b.relative_std_dev), 3),
+                    if b.capped() {
+                        format!("capped: it needed {}, so the ", b.needed)
+                    } else {
+                        String::new()
+                    },
+                    b.power
+                );
+            }
+        }
         for c in rows
             .iter()
             .filter(|c| c.reason.is_some() || !c.diagnostics.is_empty())

@@ -11,8 +11,9 @@ mod summary;
 pub use format::{fmt_number, fmt_seconds};
 pub use plots::{error_plot, Against};
 
+use crate::gate::CaseOutcome;
 use crate::gate::Verdict;
-use crate::suite::{CaseOutcome, ResolvedSuite, SuiteRun};
+use crate::suite::{ResolvedSuite, SuiteRun};
 use serde::Serialize;
 use std::io::Write;
 use std::path::{Path, PathBuf};

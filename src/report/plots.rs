@@ -2,7 +2,7 @@
 //! sample count on log–log axes with each estimator's best-fitting `N^(−1/2)` line, and
 //! relative RMSE against one thread's time, all estimators of the case on one plot.
 
-use crate::suite::CaseOutcome;
+use crate::gate::CaseOutcome;
 use plotters::prelude::*;
 
 const SIZE: (u32, u32) = (1060, 580);

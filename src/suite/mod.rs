@@ -1,45 +1,43 @@
 //! Suites: lists of cases read from JSON (scene, sensors, estimators, expected values,
-//! budget, significance level), resolved into runnable jobs and run in rounds of batches,
-//! each judged by the gate ([`crate::gate`]). Measurement only: [`crate::report`] writes
-//! what a run concluded.
+//! budget, significance level), resolved into jobs, each driven by the study engine
+//! ([`crate::study`]) and judged by the gate ([`crate::gate`]); shards of a run and their
+//! merge. Measurement only: [`crate::report`] writes what a run concluded.
+//!
+//! The format and its resolution: `spec`, `locate`, `error`, `registry`, `scenes`,
+//! `sensors`, `estimators`, `custom`, `resolve`; running it: `run`, `shard`.
 //!
 //! A malformed suite is refused whole, before any sampling starts; the error names the
 //! file, the line and the field.
 
-mod batches;
 mod custom;
 mod error;
 mod estimators;
 mod external;
 mod locate;
-mod outcome;
 mod quadrature;
 mod registry;
 mod resolve;
 mod run;
 mod scenes;
-mod schedule;
 mod sensors;
 mod shard;
 mod spec;
 
-pub use batches::{BatchRecord, BatchTally, JobPlan};
 pub use custom::{CustomScene, LightSpec, MaterialSpec, PrimitiveSpec, ShapeSpec};
 pub use error::{FieldError, SuiteError};
 pub use estimators::{EstimatorEntry, EstimatorName, ESTIMATORS};
 pub use external::{check_external, read_values, ExternalError, ExternalValues};
 pub use locate::{JsonPath, Locator};
-pub use outcome::{CaseOutcome, CurvePoint, MeasurementOutcome, ROUNDING, SLOPE_LEVEL};
 pub use resolve::{ResolvedCase, ResolvedEstimator, ResolvedSensor, ResolvedSuite};
 pub use run::{
-    planned_samples, run_shard, run_suite, Observer, Quiet, RunOptions, SuiteRun, SuiteRunError,
+    jobs, planned_samples, run_shard, run_suite, JobKey, Observer, Quiet, RunOptions, SuiteJob,
+    SuiteRun, SuiteRunError,
 };
 pub use scenes::{
     BuiltScene, FurnaceBoxSpec, FurnaceSphereSpec, PartlyEmittingSphereSpec, PlaneUnderBeamSpec,
     PlaneUnderDiskSpec, PlaneUnderPointLightSpec, PlaneUnderRectangleSpec, SceneRecipe, SceneSpec,
     SplitSphereSpec, ZoneSpec,
 };
-pub use schedule::Stopped;
 pub use sensors::{
     BuiltSensor, IrradianceMeterSpec, PinholeSpec, RadianceMeterSpec, RegionSpec, SensorRecipe,
     SensorSpec,

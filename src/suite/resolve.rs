@@ -2,7 +2,6 @@
 //! estimators constructed, budgets turned into plans. Everything that can refuse a suite
 //! does so here, before any sampling.
 
-use super::batches::JobPlan;
 use super::error::{FieldError, SuiteError};
 use super::locate::{JsonPath, Locator};
 use super::spec::{located, Budget, Case, Expected, Suite};
@@ -72,17 +71,6 @@ impl ResolvedSuite {
 }
 
 impl ResolvedCase {
-    /// The sampling plan of `sensor` × `estimator` under run seed `seed`.
-    pub fn job_plan(&self, seed: u64, sensor: usize, estimator: usize) -> JobPlan {
-        JobPlan::new(
-            seed,
-            [self.index as u64, sensor as u64, estimator as u64],
-            self.spec.replicas,
-            self.spec.budget.cap(),
-            self.spec.batch_size,
-        )
-    }
-
     pub fn scene_name(&self) -> &'static str {
         self.spec.scene.name()
     }

@@ -1,17 +1,15 @@
-//! Running a resolved suite: every case × sensor × estimator ("job") in order, each in
-//! rounds of batches over all its replicas in parallel, stopping between rounds when the
-//! budget is met or Ctrl-C asked to. A sharded run does its share of every job's batches
-//! instead and leaves them for [`super::merge_shards`].
+//! Running a resolved suite: every case × sensor × estimator ("job") in order, each
+//! driven by the study engine in rounds of batches over all its replicas, stopping
+//! between rounds when the budget is met or Ctrl-C asked to, and judged by the gate. A
+//! sharded run does its share of every job's batches instead and leaves them for
+//! [`super::merge_shards`], which drives the same engine over the recorded batches.
 
-use super::batches::{pool, run_batch, BatchRecord, JobPlan};
-use super::outcome::{CaseOutcome, JobRef};
 use super::resolve::{ResolvedCase, ResolvedSuite};
-use super::schedule::{next_round, Stopped};
 use super::shard::{ShardFile, ShardJob};
-use super::spec::Budget;
-use crate::estimators::Applicability;
-use crate::runner::{RunError, Shard};
-use rayon::prelude::*;
+use crate::estimators::{Applicability, BatchRecord};
+use crate::gate::{CaseOutcome, JobLabels};
+use crate::runner::{seed, Shard};
+use crate::study::{drive, Job, JobPlan, Live, Source, Stopped, StudyError};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 use thiserror::Error;
@@ -53,102 +51,116 @@ pub struct SuiteRun {
 #[derive(Debug, Error)]
 pub enum SuiteRunError {
     #[error(transparent)]
-    Run(#[from] RunError),
-    #[error("case {case:?} has a wall-time budget, which cannot be split into shards reproducibly; give it a sample count or a target relative standard error")]
+    Study(#[from] StudyError),
+    #[error("case {case:?} has a wall-time budget, which cannot be split into shards reproducibly; give it a sample count, a target relative standard error or a bias")]
     WallTimeShard { case: String },
 }
 
-fn label(case: &ResolvedCase, sensor: usize, estimator: usize) -> String {
-    format!(
-        "{} / {}[{sensor}] / {}",
-        case.spec.name, case.sensors[sensor].kind, case.estimators[estimator].name
-    )
+/// Which job of a suite: its case and the places of its sensor and estimator there.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct JobKey {
+    pub case: usize,
+    pub sensor: usize,
+    pub estimator: usize,
 }
 
-fn applicability(case: &ResolvedCase, sensor: usize, estimator: usize) -> Applicability {
-    case.estimators[estimator]
-        .estimator
-        .applies(&case.scene, case.sensors[sensor].sensor.as_ref())
+/// One job of a suite, resolved once: its key, name, report labels and applicability.
+pub struct SuiteJob<'s> {
+    pub key: JobKey,
+    pub name: String,
+    pub labels: JobLabels,
+    pub case: &'s ResolvedCase,
+    pub applicability: Applicability,
+    /// The job's seed under the run's seed ([`seed::job`]).
+    pub seed: u64,
 }
 
-/// Every job of the suite, in report order.
-pub(crate) fn jobs(suite: &ResolvedSuite) -> impl Iterator<Item = (&ResolvedCase, usize, usize)> {
-    suite.cases.iter().flat_map(|c| {
-        (0..c.sensors.len()).flat_map(move |s| (0..c.estimators.len()).map(move |e| (c, s, e)))
-    })
-}
-
-/// Fetches batches `[from, to)` of every replica; `None` if interrupted.
-type Source<'s> = dyn FnMut(u64, u64) -> Option<Vec<Vec<BatchRecord>>> + 's;
-
-/// Runs the rounds of one job, taking batches from `source`.
-pub(crate) fn drive(
-    case: &ResolvedCase,
-    sensor: usize,
-    plan: &JobPlan,
-    source: &mut Source<'_>,
-    clock: &dyn Fn() -> f64,
-) -> Result<(Vec<Vec<BatchRecord>>, u64, Stopped), RunError> {
-    let expected = &case.sensors[sensor].expected;
-    let mut records: Vec<Vec<BatchRecord>> = vec![Vec::new(); plan.replicas as usize];
-    let mut done = 0;
-    loop {
-        let pooled = pool(&records, done)?.map(|p| p.values).unwrap_or_default();
-        let target = match next_round(
-            &case.budget(),
-            plan.batches(),
-            done,
-            &pooled,
-            expected,
-            clock(),
-        ) {
-            Ok(t) => t,
-            Err(stopped) => return Ok((records, done, stopped)),
-        };
-        match source(done, target) {
-            Some(new) => {
-                for (r, batches) in records.iter_mut().zip(new) {
-                    r.extend(batches);
-                }
-                done = target;
-            }
-            None => return Ok((records, done, Stopped::Interrupted)),
+impl<'s> SuiteJob<'s> {
+    fn new(case: &'s ResolvedCase, sensor: usize, estimator: usize, run_seed: u64) -> Self {
+        let (s, e) = (&case.sensors[sensor], &case.estimators[estimator]);
+        Self {
+            key: JobKey {
+                case: case.index,
+                sensor,
+                estimator,
+            },
+            name: format!("{} / {}[{sensor}] / {}", case.spec.name, s.kind, e.name),
+            labels: JobLabels {
+                case: case.spec.name.clone(),
+                scene: case.scene_name().into(),
+                sensor: s.kind.into(),
+                sensor_index: sensor,
+                estimator: e.name.into(),
+                planted: e.planted,
+                expected_source: s.source.clone(),
+            },
+            case,
+            applicability: e.estimator.applies(&case.scene, s.sensor.as_ref()),
+            seed: seed::job(
+                run_seed,
+                [case.index as u64, sensor as u64, estimator as u64],
+            ),
         }
     }
+
+    /// The study engine's view of it.
+    pub fn job(&self) -> Job<'_> {
+        let (s, e) = (
+            &self.case.sensors[self.key.sensor],
+            &self.case.estimators[self.key.estimator],
+        );
+        Job {
+            name: &self.name,
+            scene: &self.case.scene,
+            sensor: s.sensor.as_ref(),
+            estimator: e.estimator.as_ref(),
+            expected: &s.expected,
+            budget: self.case.spec.budget,
+            alpha: self.case.spec.alpha,
+            replicas: self.case.spec.replicas,
+            batch_size: self.case.spec.batch_size,
+            seed: self.seed,
+        }
+    }
+
+    /// The outcome of a job that does not apply.
+    pub fn not_applicable(&self, reason: String) -> CaseOutcome {
+        CaseOutcome::not_applicable(&self.labels, &self.job(), reason)
+    }
+
+    /// Drives the job over `source` and judges it; `None` when it was interrupted before
+    /// any sample.
+    pub fn conclude(
+        &self,
+        plan: &JobPlan,
+        source: &mut dyn Source,
+        clock: &dyn Fn() -> f64,
+    ) -> Result<Option<CaseOutcome>, StudyError> {
+        let job = self.job();
+        let sampled = drive(&job, plan, source, clock)?;
+        if sampled.stopped == Stopped::Interrupted && sampled.samples == 0 {
+            return Ok(None);
+        }
+        Ok(Some(CaseOutcome::judged(
+            &self.labels,
+            &job,
+            plan,
+            &sampled,
+        )))
+    }
 }
 
-/// Runs batches `[from, to)` of every replica in parallel; `None` if `stop` was set.
-fn sample_round(
-    case: &ResolvedCase,
-    sensor: usize,
-    estimator: usize,
-    plan: &JobPlan,
-    batches: impl Fn(u32) -> std::ops::Range<u64>,
-    stop: &AtomicBool,
-    observer: &dyn Observer,
-) -> Option<Vec<Vec<BatchRecord>>> {
-    let s = case.sensors[sensor].sensor.as_ref();
-    let e = case.estimators[estimator].estimator.as_ref();
-    let work: Vec<(u32, u64)> = (0..plan.replicas)
-        .flat_map(|r| batches(r).map(move |b| (r, b)))
-        .collect();
-    let done: Vec<Option<(u32, BatchRecord)>> = work
-        .into_par_iter()
-        .map(|(r, b)| {
-            if stop.load(Ordering::Relaxed) {
-                return None;
-            }
-            let rec = run_batch(&case.scene, s, e, &plan.replica(r), b);
-            observer.sampled(rec.samples);
-            Some((r, rec))
+/// Every job of the suite under run seed `seed`, in report order.
+pub fn jobs(suite: &ResolvedSuite, seed: u64) -> Vec<SuiteJob<'_>> {
+    suite
+        .cases
+        .iter()
+        .flat_map(|c| {
+            (0..c.sensors.len()).flat_map(move |s| {
+                (0..c.estimators.len()).map(move |e| SuiteJob::new(c, s, e, seed))
+            })
         })
-        .collect();
-    let mut out: Vec<Vec<BatchRecord>> = vec![Vec::new(); plan.replicas as usize];
-    for item in done {
-        let (r, rec) = item?;
-        out[r as usize].push(rec);
-    }
-    Some(out)
+        .collect()
 }
 
 /// Runs every job of `suite`.
@@ -156,7 +168,7 @@ pub fn run_suite(
     suite: &ResolvedSuite,
     options: &RunOptions,
     observer: &dyn Observer,
-) -> Result<SuiteRun, RunError> {
+) -> Result<SuiteRun, StudyError> {
     let start = Instant::now();
     let mut run = SuiteRun {
         seed: options.seed,
@@ -166,37 +178,38 @@ pub fn run_suite(
         seconds: 0.0,
         shards: 1,
     };
-    for (case, s, e) in jobs(suite) {
-        let name = label(case, s, e);
-        let job = JobRef {
-            case,
-            sensor: s,
-            estimator: e,
-        };
-        if run.interrupted || options.stop.load(Ordering::Relaxed) {
+    let stop = || options.stop.load(Ordering::Relaxed);
+    let sampled = |n| observer.sampled(n);
+    for sj in jobs(suite, options.seed) {
+        if run.interrupted || stop() {
             run.interrupted = true;
-            run.not_run.push(name);
+            run.not_run.push(sj.name);
             continue;
         }
-        let outcome = match applicability(case, s, e) {
-            Applicability::NotApplicable { reason } => job.not_applicable(reason),
+        let outcome = match &sj.applicability {
+            Applicability::NotApplicable { reason } => sj.not_applicable(reason.clone()),
             Applicability::Applies => {
-                let plan = case.job_plan(options.seed, s, e);
-                observer.job_started(&name, plan.samples_per_replica * plan.replicas as u64);
+                let job = sj.job();
+                let plan = job.plan()?;
+                observer.job_started(&sj.name, plan.cap());
                 let job_start = Instant::now();
                 let clock = || job_start.elapsed().as_secs_f64();
-                let mut source = |from, to| {
-                    sample_round(case, s, e, &plan, |_| from..to, options.stop, observer)
+                let mut source = Live {
+                    stop: &stop,
+                    sampled: &sampled,
+                    ..Live::new(&job)
                 };
-                let (records, done, stopped) = drive(case, s, &plan, &mut source, &clock)?;
-                if stopped == Stopped::Interrupted {
+                let outcome = sj.conclude(&plan, &mut source, &clock)?;
+                if stop() {
                     run.interrupted = true;
-                    if done == 0 {
-                        run.not_run.push(name);
+                }
+                match outcome {
+                    Some(o) => o,
+                    None => {
+                        run.not_run.push(sj.name);
                         continue;
                     }
                 }
-                job.summarize(&plan, &records, done, stopped, clock())?
             }
         };
         observer.job_finished(&outcome);
@@ -213,49 +226,49 @@ pub fn run_shard(
     options: &RunOptions,
     observer: &dyn Observer,
 ) -> Result<ShardFile, SuiteRunError> {
-    if let Some(c) = suite
-        .cases
-        .iter()
-        .find(|c| matches!(c.budget(), Budget::WallTime { .. }))
-    {
+    if let Some(c) = suite.cases.iter().find(|c| !c.budget().reproducible()) {
         return Err(SuiteRunError::WallTimeShard {
             case: c.spec.name.clone(),
         });
     }
     let start = Instant::now();
     let mut file = ShardFile::new(suite, options.seed, shard);
-    for (case, s, e) in jobs(suite) {
-        if !applicability(case, s, e).applies() {
+    let stop = || options.stop.load(Ordering::Relaxed);
+    let sampled = |n| observer.sampled(n);
+    for sj in jobs(suite, options.seed) {
+        if !sj.applicability.applies() {
             continue;
         }
-        let plan = case.job_plan(options.seed, s, e);
-        let ranges: Vec<_> = (0..plan.replicas)
-            .map(|r| plan.replica(r).shard_batches(shard))
-            .collect::<Result<_, _>>()?;
-        let cap: u64 = ranges
-            .iter()
-            .map(|r| plan.samples_in(r.end) - plan.samples_in(r.start))
-            .sum();
-        observer.job_started(&label(case, s, e), cap);
-        let job_start = Instant::now();
-        let records = sample_round(
-            case,
-            s,
-            e,
-            &plan,
-            |r| ranges[r as usize].clone(),
-            options.stop,
-            observer,
+        let job = sj.job();
+        let plan = job.plan()?;
+        let range = plan
+            .replica(0)
+            .shard_batches(shard)
+            .map_err(StudyError::from)?;
+        observer.job_started(
+            &sj.name,
+            (plan.samples_in(range.end) - plan.samples_in(range.start)) * plan.replicas as u64,
         );
-        let Some(replicas) = records else {
+        let job_start = Instant::now();
+        let mut replicas: Vec<Vec<BatchRecord>> = vec![Vec::new(); plan.replicas as usize];
+        let mut source = Live {
+            stop: &stop,
+            sampled: &sampled,
+            ..Live::new(&job)
+        };
+        let complete = source.round(&plan, range.start, range.end, &mut |r, rec| {
+            replicas[r as usize].push(rec);
+            Ok(())
+        })?;
+        if !complete {
             file.partial = true;
             break;
-        };
+        }
         file.jobs.push(ShardJob {
-            case: case.index,
-            sensor: s,
-            estimator: e,
-            name: label(case, s, e),
+            case: sj.key.case,
+            sensor: sj.key.sensor,
+            estimator: sj.key.estimator,
+            name: sj.name.clone(),
             seconds: job_start.elapsed().as_secs_f64(),
             replicas,
         });
@@ -264,18 +277,24 @@ pub fn run_shard(
     Ok(file)
 }
 
-/// The samples a run (or one shard of it) takes at most: its progress bar's length.
+/// The samples a run (or one shard of it) takes at most: its progress bar's length. A
+/// bias budget counts at its cap (its plan needs the pilot).
 pub fn planned_samples(suite: &ResolvedSuite, seed: u64, shard: Option<Shard>) -> u64 {
-    jobs(suite)
-        .filter(|&(c, s, e)| applicability(c, s, e).applies())
-        .map(|(c, s, e)| {
-            let plan = c.job_plan(seed, s, e);
+    jobs(suite, seed)
+        .iter()
+        .filter(|sj| sj.applicability.applies())
+        .map(|sj| {
+            let job = sj.job();
+            let plan = JobPlan::new(job.seed, job.replicas, job.budget.cap(), job.batch_size);
             match shard {
-                None => plan.samples_per_replica * plan.replicas as u64,
-                Some(sh) => (0..plan.replicas)
-                    .filter_map(|r| plan.replica(r).shard_batches(sh).ok())
-                    .map(|b| plan.samples_in(b.end) - plan.samples_in(b.start))
-                    .sum(),
+                None => plan.cap(),
+                Some(sh) => plan
+                    .replica(0)
+                    .shard_batches(sh)
+                    .map(|b| {
+                        (plan.samples_in(b.end) - plan.samples_in(b.start)) * plan.replicas as u64
+                    })
+                    .unwrap_or(0),
             }
         })
         .sum()

@@ -2,13 +2,12 @@
 //! the suite's text and the seed), and the merge that replays the unsharded run's rounds
 //! over them, so that the merged report has the unsharded report's numbers to the last bit.
 
-use super::batches::BatchRecord;
 use super::error::SuiteError;
-use super::outcome::JobRef;
 use super::resolve::ResolvedSuite;
-use super::run::{drive, jobs, SuiteRun};
-use crate::estimators::Applicability;
+use super::run::{jobs, SuiteRun};
+use crate::estimators::{Applicability, BatchRecord};
 use crate::runner::{RunError, Shard};
+use crate::study::{Recorded, StudyError};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 use thiserror::Error;
@@ -80,6 +79,8 @@ pub enum MergeError {
         replica: usize,
         source: RunError,
     },
+    #[error("job {job}: {source}")]
+    Study { job: String, source: StudyError },
 }
 
 fn check_shards(shards: &[ShardFile]) -> Result<(), MergeError> {
@@ -140,29 +141,22 @@ pub fn merge_shards(shards: Vec<ShardFile>) -> Result<(ResolvedSuite, SuiteRun),
         seconds: shards.iter().map(|s| s.seconds).sum(),
         shards: first.shard.count,
     };
-    for (case, s, e) in jobs(&suite) {
-        let job = JobRef {
-            case,
-            sensor: s,
-            estimator: e,
-        };
-        let est = &case.estimators[e];
-        if let Applicability::NotApplicable { reason } = est
-            .estimator
-            .applies(&case.scene, case.sensors[s].sensor.as_ref())
-        {
-            run.outcomes.push(job.not_applicable(reason));
+    for sj in jobs(&suite, seed) {
+        if let Applicability::NotApplicable { reason } = &sj.applicability {
+            run.outcomes.push(sj.not_applicable(reason.clone()));
             continue;
         }
-        let plan = case.job_plan(seed, s, e);
-        let name = format!(
-            "{} / {}[{s}] / {}",
-            case.spec.name, case.sensors[s].kind, est.name
-        );
+        let study_error = |source| MergeError::Study {
+            job: sj.name.clone(),
+            source,
+        };
+        let plan = sj.job().plan().map_err(study_error)?;
         let parts: Vec<&ShardJob> = shards
             .iter()
             .flat_map(|f| f.jobs.iter())
-            .filter(|j| (j.case, j.sensor, j.estimator) == (case.index, s, e))
+            .filter(|j| {
+                (j.case, j.sensor, j.estimator) == (sj.key.case, sj.key.sensor, sj.key.estimator)
+            })
             .collect();
         let mut replicas: Vec<Vec<BatchRecord>> = vec![Vec::new(); plan.replicas as usize];
         for part in &parts {
@@ -181,32 +175,19 @@ pub fn merge_shards(shards: Vec<ShardFile>) -> Result<(ResolvedSuite, SuiteRun),
                     RunError::MissingBatch(b)
                 };
                 return Err(MergeError::Batches {
-                    job: name,
+                    job: sj.name.clone(),
                     replica: r,
                     source,
                 });
             }
         }
-        let mut source = |from: u64, to: u64| {
-            Some(
-                replicas
-                    .iter()
-                    .map(|b| b[from as usize..to as usize].to_vec())
-                    .collect(),
-            )
-        };
         let no_clock = || 0.0;
-        let batch_error = |source| MergeError::Batches {
-            job: name.clone(),
-            replica: 0,
-            source,
-        };
-        let (records, done, stopped) =
-            drive(case, s, &plan, &mut source, &no_clock).map_err(batch_error)?;
-        let seconds = parts.iter().map(|p| p.seconds).sum();
-        let outcome = job
-            .summarize(&plan, &records, done, stopped, seconds)
-            .map_err(batch_error)?;
+        let mut source = Recorded { replicas };
+        let mut outcome = sj
+            .conclude(&plan, &mut source, &no_clock)
+            .map_err(study_error)?
+            .expect("recorded batches are never interrupted");
+        outcome.seconds = parts.iter().map(|p| p.seconds).sum();
         run.outcomes.push(outcome);
     }
     Ok((suite, run))

@@ -5,6 +5,7 @@ use super::estimators::EstimatorName;
 use super::locate::{JsonPath, Locator};
 use super::scenes::SceneSpec;
 use super::sensors::SensorSpec;
+pub use crate::study::Budget;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -83,37 +84,11 @@ pub struct GivenValues {
     pub source: String,
 }
 
-/// How many samples an estimator takes.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(rename_all = "snake_case", deny_unknown_fields)]
-pub enum Budget {
-    /// Exactly this many samples (at least 2 per replica).
-    Samples(u64),
-    /// Sample until this much wall time has passed (not reproducible), at most
-    /// `max_samples`.
-    WallTime { seconds: f64, max_samples: u64 },
-    /// Sample until every measurement's relative standard error is at most
-    /// `relative_std_error`, at most `max_samples` (reproducible: checked between rounds
-    /// of whole batches).
-    TargetRse {
-        relative_std_error: f64,
-        max_samples: u64,
-    },
-}
-
-impl Budget {
-    /// The most samples it can take.
-    pub fn cap(&self) -> u64 {
-        match *self {
-            Budget::Samples(n) => n,
-            Budget::WallTime { max_samples, .. } | Budget::TargetRse { max_samples, .. } => {
-                max_samples
-            }
-        }
-    }
-
-    fn check(&self, at: &JsonPath, replicas: u32) -> Result<(), FieldError> {
-        let (field, at) = match self {
+/// Checks a budget's fields: positive rates and times, a bias and a power in (0, 1), and
+/// a cap of at least 2 samples per replica.
+fn check_budget(budget: &Budget, at: &JsonPath, replicas: u32) -> Result<(), FieldError> {
+    {
+        let (field, at) = match budget {
             Budget::Samples(_) => ("samples", at.clone()),
             Budget::WallTime { seconds, .. } => {
                 let at = at.key("wall_time");
@@ -127,14 +102,33 @@ impl Budget {
                 check::positive(&at, "relative_std_error", *relative_std_error)?;
                 ("max_samples", at)
             }
+            Budget::Bias {
+                relative,
+                power,
+                pilot_samples,
+                ..
+            } => {
+                let at = at.key("bias");
+                check::within(&at, "relative", *relative, |v| v > 0.0 && v < 1.0, "(0, 1)")?;
+                check::within(&at, "power", *power, |v| v > 0.0 && v < 1.0, "(0, 1)")?;
+                if let Some(n) = pilot_samples {
+                    if *n < 2 {
+                        return Err(FieldError::new(
+                            at.key("pilot_samples"),
+                            format!("{n} is outside [2, 2⁶⁴): the pilot needs a variance"),
+                        ));
+                    }
+                }
+                ("max_samples", at)
+            }
         };
         let least = 2 * replicas as u64;
-        if self.cap() < least {
+        if budget.cap() < least {
             return Err(FieldError::new(
                 at.key(field),
                 format!(
                     "{} is outside [{least}, 2⁶⁴): at least 2 samples for each of the {replicas} replicas",
-                    self.cap()
+                    budget.cap()
                 ),
             ));
         }
@@ -228,7 +222,7 @@ impl Case {
                 ));
             }
         }
-        self.budget.check(&at.key("budget"), self.replicas)?;
+        check_budget(&self.budget, &at.key("budget"), self.replicas)?;
         self.scene
             .recipe()
             .check(&at.key("scene").key(self.scene.name()))?;

@@ -74,7 +74,7 @@ fn gate_my_tracer(case: &Case) {
         divide_by_survival: true,
     });
     let plan = gate.plan(&mine).unwrap();
-    assert!(plan.power >= budget::POWER, "{plan:?}");
+    assert!(plan.power() >= budget::POWER, "{plan:?}");
     let good = gate
         .clone()
         .samples(plan.config.plan.samples)

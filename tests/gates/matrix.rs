@@ -231,11 +231,11 @@ pub fn gate_with_sibling(
     let mut plan = plan;
     plan.config.plan.samples = plan.config.plan.samples.max(budget::MIN_SAMPLES);
     assert!(
-        plan.power >= budget::POWER,
+        plan.power() >= budget::POWER,
         "{} / {label}: the budget is capped at {} samples, power {:.3} < {}",
         case.label(),
         plan.config.plan.samples,
-        plan.power,
+        plan.power(),
         budget::POWER
     );
     let good =

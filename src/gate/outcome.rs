@@ -1,45 +1,29 @@
-//! What one estimator on one sensor of a case concluded: the gate's verdict on the pooled
-//! replicas, the per-sample variance, cost and efficiency, and the convergence of the
-//! error measured across replicas. Pure statistics: the report only formats these.
+//! What one job concluded: the gate's verdict on the pooled replicas, the per-sample
+//! variance, cost and efficiency, and the convergence of the error measured across
+//! replicas. Pure statistics, from what the study engine sampled: the report only
+//! formats these.
 
-use super::batches::{merge_prefix, pool, BatchRecord, JobPlan};
-use super::resolve::ResolvedCase;
-use super::schedule::Stopped;
-use crate::estimators::Estimate;
-use crate::gate::{judge, Verdict};
-use crate::runner::RunError;
+use super::{judge, Verdict};
 use crate::stats::{efficiency, loglog_slope, SlopeFit};
+use crate::study::{BiasPlan, CurvePoint, Job, JobPlan, Sampled, Stopped};
 use serde::Serialize;
 
 /// Level of the convergence slope's confidence interval.
 pub const SLOPE_LEVEL: f64 = 0.95;
 
-/// Relative errors at or below this are rounding: the estimator is exact.
-pub const ROUNDING: f64 = 1e-12;
-
-/// One point of the convergence curve: after `samples` samples per replica.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct CurvePoint {
-    pub samples: u64,
-    /// `√(mean over replicas and measurements of (estimate − expected)²)`.
-    pub rmse: f64,
-    /// `rmse` over the root mean square of the expected values (`None` when they are 0).
-    pub relative_rmse: Option<f64>,
-    /// Mean time one thread spent per replica to get there.
-    pub seconds: f64,
-}
-
-impl CurvePoint {
-    /// The error is above rounding (and finite): it can go on a log axis.
-    pub fn resolved(&self) -> bool {
-        let e = self.relative_rmse.unwrap_or(self.rmse);
-        e.is_finite()
-            && e > if self.relative_rmse.is_some() {
-                ROUNDING
-            } else {
-                0.0
-            }
-    }
+/// How a report names a job and what it belongs to.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JobLabels {
+    pub case: String,
+    pub scene: String,
+    /// The sensor's kind; `sensor_index` is its place in the case.
+    pub sensor: String,
+    pub sensor_index: usize,
+    pub estimator: String,
+    /// A deliberately wrong estimator.
+    pub planted: bool,
+    /// Where the expected values come from.
+    pub expected_source: String,
 }
 
 /// One measurement (a pixel) of a multi-measurement sensor.
@@ -95,6 +79,10 @@ pub struct CaseOutcome {
     pub time_per_sample: Option<f64>,
     /// `1/(σ² t)`, `t` the time per sample.
     pub efficiency: Option<f64>,
+    /// What a bias budget planned: the bias, the power asked for and reached, the
+    /// samples needed and planned (`None` for other budgets).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bias_plan: Option<BiasPlan>,
     /// Slope of `ln RMSE` against `ln N` (−1/2 for Monte Carlo) with its interval.
     pub convergence: Option<SlopeFit>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -106,47 +94,45 @@ pub struct CaseOutcome {
     pub diagnostics: Vec<String>,
 }
 
-/// Identifies a job within its case.
-pub struct JobRef<'a> {
-    pub case: &'a ResolvedCase,
-    pub sensor: usize,
-    pub estimator: usize,
-}
-
-impl JobRef<'_> {
-    fn blank(&self, verdict: Verdict, reason: Option<String>, stopped: Stopped) -> CaseOutcome {
-        let s = &self.case.sensors[self.sensor];
-        let e = &self.case.estimators[self.estimator];
+impl CaseOutcome {
+    fn blank(
+        labels: &JobLabels,
+        job: &Job,
+        verdict: Verdict,
+        reason: Option<String>,
+        stopped: Stopped,
+    ) -> Self {
         CaseOutcome {
-            case: self.case.spec.name.clone(),
-            scene: self.case.scene_name().into(),
-            sensor: s.kind.into(),
-            sensor_index: self.sensor,
-            sensor_description: s.sensor.name(),
-            estimator: e.name.into(),
-            planted: e.planted,
+            case: labels.case.clone(),
+            scene: labels.scene.clone(),
+            sensor: labels.sensor.clone(),
+            sensor_index: labels.sensor_index,
+            sensor_description: job.sensor.name(),
+            estimator: labels.estimator.clone(),
+            planted: labels.planted,
             verdict,
             reason,
             samples: 0,
-            replicas: self.case.spec.replicas,
+            replicas: job.replicas,
             stopped,
             non_finite: 0,
             misplaced: 0,
-            measurements: s.expected.len(),
+            measurements: job.expected.len(),
             measurement: 0,
             estimate: None,
             std_error: None,
             ci_low: None,
             ci_high: None,
-            expected: s.expected.first().copied().unwrap_or(f64::NAN),
-            expected_source: s.source.clone(),
+            expected: job.expected.first().copied().unwrap_or(f64::NAN),
+            expected_source: labels.expected_source.clone(),
             p_value: 1.0,
-            alpha: self.case.spec.alpha,
+            alpha: job.alpha,
             variance: None,
             seconds: 0.0,
             thread_seconds: 0.0,
             time_per_sample: None,
             efficiency: None,
+            bias_plan: None,
             convergence: None,
             convergence_note: None,
             curve: Vec::new(),
@@ -156,45 +142,27 @@ impl JobRef<'_> {
     }
 
     /// The outcome of an estimator that does not apply.
-    pub fn not_applicable(&self, reason: String) -> CaseOutcome {
-        self.blank(Verdict::NotApplicable, Some(reason), Stopped::NotRun)
+    pub fn not_applicable(labels: &JobLabels, job: &Job, reason: String) -> Self {
+        Self::blank(
+            labels,
+            job,
+            Verdict::NotApplicable,
+            Some(reason),
+            Stopped::NotRun,
+        )
     }
 
-    /// The outcome of the first `done` batches of every replica.
-    pub fn summarize(
-        &self,
-        plan: &JobPlan,
-        records: &[Vec<BatchRecord>],
-        done: u64,
-        stopped: Stopped,
-        seconds: f64,
-    ) -> Result<CaseOutcome, RunError> {
-        let s = &self.case.sensors[self.sensor];
-        let e = &self.case.estimators[self.estimator];
-        let scene = &self.case.scene;
-        let alpha = self.case.spec.alpha;
-        let mut out = self.blank(Verdict::Fail, None, stopped);
-        let Some(pooled) = pool(records, done)? else {
+    /// The outcome of what the engine sampled for `job` under `plan`.
+    pub fn judged(labels: &JobLabels, job: &Job, plan: &JobPlan, sampled: &Sampled) -> Self {
+        let mut out = Self::blank(labels, job, Verdict::Fail, None, sampled.stopped);
+        out.bias_plan = plan.bias;
+        let (Some(pooled), Some(est)) = (&sampled.pooled, sampled.estimate(job)) else {
             out.reason = Some("no samples were taken".into());
-            return Ok(out);
+            return out;
         };
-        let samples: u64 = records
-            .iter()
-            .flat_map(|r| r.iter().take(done as usize))
-            .map(|b| b.samples)
-            .sum();
-        let est = Estimate {
-            estimator: e.estimator.name(),
-            sensor: s.sensor.name(),
-            terms: 1,
-            values: pooled.values.clone(),
-            samples,
-            seconds,
-            diagnostics: e.estimator.diagnostics(scene, s.sensor.as_ref()),
-            misplaced: pooled.misplaced,
-        };
+        let samples = sampled.samples;
         out.samples = samples;
-        out.seconds = seconds;
+        out.seconds = sampled.seconds;
         out.thread_seconds = pooled.seconds;
         out.non_finite = est.non_finite();
         out.misplaced = pooled.misplaced;
@@ -207,9 +175,9 @@ impl JobRef<'_> {
         }
         let t = pooled.seconds / samples.max(1) as f64;
         out.time_per_sample = Some(t);
-        match judge(est, &s.expected, alpha) {
+        match judge(est, job.expected, job.alpha) {
             Ok(g) => {
-                out.verdict = g.verdict.clone();
+                out.verdict = g.verdict;
                 out.reason = g.reason.clone();
                 out.p_value = g.p_value;
                 let worst = (0..g.tests.len())
@@ -241,11 +209,15 @@ impl JobRef<'_> {
                 out.estimate = pooled.values.first().map(|a| a.mean());
             }
         }
-        let acc = &pooled.values[out.measurement.min(pooled.values.len() - 1)];
-        let variance = acc.variance();
-        out.variance = variance.is_finite().then_some(variance);
-        out.efficiency = efficiency(variance, t).ok();
-        out.curve = curve(plan, records, done, &s.expected)?;
+        if let Some(acc) = pooled
+            .values
+            .get(out.measurement.min(pooled.values.len().saturating_sub(1)))
+        {
+            let variance = acc.variance();
+            out.variance = variance.is_finite().then_some(variance);
+            out.efficiency = efficiency(variance, t).ok();
+        }
+        out.curve = sampled.curve.clone();
         let (n, rmse): (Vec<f64>, Vec<f64>) = out
             .curve
             .iter()
@@ -262,41 +234,6 @@ impl JobRef<'_> {
                 })
             }
         }
-        Ok(out)
+        out
     }
-}
-
-/// The error across replicas after 1, 2, 4, … batches and after the last.
-fn curve(
-    plan: &JobPlan,
-    records: &[Vec<BatchRecord>],
-    done: u64,
-    expected: &[f64],
-) -> Result<Vec<CurvePoint>, RunError> {
-    let mut counts: Vec<u64> = std::iter::successors(Some(1u64), |c| Some(c * 2))
-        .take_while(|&c| c < done)
-        .collect();
-    counts.push(done);
-    let scale = (expected.iter().map(|e| e * e).sum::<f64>() / expected.len() as f64).sqrt();
-    counts
-        .into_iter()
-        .map(|c| {
-            let (mut sq, mut seconds, mut k) = (0.0, 0.0, 0usize);
-            for r in records {
-                let m = merge_prefix(r, c)?;
-                seconds += m.seconds;
-                for (a, e) in m.values.iter().zip(expected) {
-                    sq += (a.mean() - e).powi(2);
-                    k += 1;
-                }
-            }
-            let rmse = (sq / k.max(1) as f64).sqrt();
-            Ok(CurvePoint {
-                samples: plan.samples_in(c),
-                rmse,
-                relative_rmse: (scale > 0.0).then(|| rmse / scale),
-                seconds: seconds / records.len().max(1) as f64,
-            })
-        })
-        .collect()
 }

@@ -5,8 +5,9 @@
 //! So a run's result is bit-identical for any number of threads, and a run split into
 //! shards (`i` of `n`, on as many machines) merges to exactly the result of one run.
 
+pub mod seed;
+
 use crate::stats::Accumulator;
-use rand::SeedableRng;
 use rand_pcg::Pcg64;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -130,26 +131,7 @@ pub struct Batch<T> {
     pub tally: T,
 }
 
-/// SplitMix64's output function (Steele, Lea & Flood, "Fast Splittable Pseudorandom
-/// Number Generators", OOPSLA 2014): a bijective mix of 64 bits.
-fn splitmix64(mut z: u64) -> u64 {
-    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
-}
-
-/// The generator of batch `b` of a run seeded with `seed`: its 256-bit PCG seed (state
-/// and stream) is four SplitMix64 outputs keyed by `(seed, b)`, so no two batches share
-/// a state or a stream.
-pub fn batch_rng(seed: u64, batch: u64) -> Pcg64 {
-    let key = splitmix64(seed) ^ splitmix64(batch.wrapping_mul(0xD1B5_4A32_D192_ED03));
-    let mut bytes = [0u8; 32];
-    for (k, chunk) in bytes.chunks_exact_mut(8).enumerate() {
-        chunk.copy_from_slice(&splitmix64(key.wrapping_add(k as u64)).to_le_bytes());
-    }
-    Pcg64::from_seed(bytes)
-}
+pub use seed::batch_rng;
 
 /// Runs the batches `range` of `plan` on the current rayon pool. `init` makes an empty
 /// tally; `sample` draws one sample from the batch's generator into the batch's tally
@@ -214,16 +196,50 @@ pub fn merge_batches<T: Tally>(mut batches: Vec<Batch<T>>) -> Result<T, RunError
     Ok(total)
 }
 
-/// Batches sampled at once by [`run`] before they are folded into the total: enough to
-/// keep every core busy, few enough that memory stays bounded by this many tallies
-/// whatever the sample count (a tally can be large: one accumulator per pixel).
-pub const BATCHES_IN_FLIGHT: u64 = 64;
+/// Work items computed at once by [`in_order`] unless its caller says fewer: enough to
+/// keep every core busy, few enough that memory stays bounded by this many results
+/// whatever the sample count.
+pub const BATCHES_IN_FLIGHT: usize = 64;
+
+/// Computes `work(item)` for every item on the current rayon pool, `group` items at a
+/// time, and hands each result to `fold` in the items' order, so the fold sees the same
+/// sequence whatever the thread count, in memory bounded by `group` results (the items
+/// are drawn from the iterator one group at a time, never collected whole). Stops before
+/// the next group (returning `false`) once `stop()` says so; the groups already folded
+/// stay folded.
+pub fn in_order<K, V, W, F>(
+    items: impl Iterator<Item = K>,
+    group: usize,
+    work: W,
+    mut fold: F,
+    stop: &dyn Fn() -> bool,
+) -> bool
+where
+    K: Sync,
+    V: Send,
+    W: Fn(&K) -> V + Sync,
+    F: FnMut(&K, V),
+{
+    let mut items = items.peekable();
+    let group = group.max(1);
+    while items.peek().is_some() {
+        if stop() {
+            return false;
+        }
+        let keys: Vec<K> = items.by_ref().take(group).collect();
+        let results: Vec<V> = keys.par_iter().map(&work).collect();
+        for (k, v) in keys.iter().zip(results) {
+            fold(k, v);
+        }
+    }
+    true
+}
 
 /// Runs all of `plan` and merges it: the result is the same for any thread count.
 ///
-/// Batches run in groups of [`BATCHES_IN_FLIGHT`], each folded into the running total in
-/// batch order as soon as the group is done: the same sequence of merges as
-/// [`merge_batches`] over all batches, so the same bits, in bounded memory.
+/// Batches run in groups of [`BATCHES_IN_FLIGHT`] ([`in_order`]), each folded into the
+/// running total in batch order as soon as the group is done: the same sequence of
+/// merges as [`merge_batches`] over all batches, so the same bits, in bounded memory.
 pub fn run<T, I, F>(plan: &Plan, init: I, sample: F) -> Result<T, RunError>
 where
     T: Tally,
@@ -235,16 +251,23 @@ where
     }
     let all = plan.shard_batches(Shard::WHOLE)?;
     let mut total: Option<T> = None;
-    let mut start = all.start;
-    while start < all.end {
-        let end = (start + BATCHES_IN_FLIGHT).min(all.end);
-        for batch in run_batches(plan, start..end, &init, &sample) {
-            match &mut total {
-                None => total = Some(batch.tally),
-                Some(t) => t.merge(&batch.tally),
-            }
+    let one = |&b: &u64| {
+        let mut rng = batch_rng(plan.seed, b);
+        let mut tally = init();
+        for _ in 0..plan.batch_len(b) {
+            sample(&mut rng, &mut tally);
         }
-        start = end;
-    }
+        tally
+    };
+    in_order(
+        all,
+        BATCHES_IN_FLIGHT,
+        one,
+        |_, t| match &mut total {
+            None => total = Some(t),
+            Some(total) => total.merge(&t),
+        },
+        &|| false,
+    );
     total.ok_or(RunError::NothingToMerge)
 }

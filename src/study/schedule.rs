@@ -3,7 +3,7 @@
 //! wall-time budget, on the clock), so a target-RSE run stops at the same batch every
 //! time, and a merge of shards replays the same rounds.
 
-use super::spec::Budget;
+use super::Budget;
 use crate::stats::Accumulator;
 use serde::Serialize;
 
@@ -19,6 +19,18 @@ pub enum Stopped {
     Interrupted,
     /// The estimator does not apply; nothing was sampled.
     NotRun,
+}
+
+impl Stopped {
+    /// In words, for reports.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Stopped::Budget => "the budget was met",
+            Stopped::Cap => "the sample cap was reached first",
+            Stopped::Interrupted => "interrupted",
+            Stopped::NotRun => "not run",
+        }
+    }
 }
 
 /// Fewest batches per replica before a target-RSE budget may stop (its standard errors
@@ -46,7 +58,9 @@ pub fn relative_std_error(pooled: &[Accumulator], expected: &[f64]) -> f64 {
 }
 
 /// The next round's end (batches per replica), or why to stop. `done` batches per
-/// replica are finished and merge to `pooled`; `elapsed` seconds have passed.
+/// replica are finished and merge to `pooled`; `elapsed` seconds have passed. A bias
+/// budget has been resolved into `cap_batches` already: it runs like a sample count
+/// (`capped` tells whether the cap cut it short of its power).
 pub fn next_round(
     budget: &Budget,
     cap_batches: u64,
@@ -54,16 +68,18 @@ pub fn next_round(
     pooled: &[Accumulator],
     expected: &[f64],
     elapsed: f64,
+    capped: bool,
 ) -> Result<u64, Stopped> {
     if done >= cap_batches {
         return Err(match budget {
             Budget::Samples(_) => Stopped::Budget,
+            Budget::Bias { .. } if !capped => Stopped::Budget,
             _ => Stopped::Cap,
         });
     }
     let doubled = (2 * done).max(1).min(cap_batches);
     match *budget {
-        Budget::Samples(_) => Ok(doubled),
+        Budget::Samples(_) | Budget::Bias { .. } => Ok(doubled),
         Budget::TargetRse {
             relative_std_error: target,
             ..
@@ -113,12 +129,15 @@ mod tests {
         let b = Budget::Samples(1000);
         let mut done = 0;
         let mut rounds = Vec::new();
-        while let Ok(next) = next_round(&b, 10, done, &[], &[], 0.0) {
+        while let Ok(next) = next_round(&b, 10, done, &[], &[], 0.0, false) {
             rounds.push(next);
             done = next;
         }
         assert_eq!(rounds, [1, 2, 4, 8, 10]);
-        assert_eq!(next_round(&b, 10, 10, &[], &[], 0.0), Err(Stopped::Budget));
+        assert_eq!(
+            next_round(&b, 10, 10, &[], &[], 0.0, false),
+            Err(Stopped::Budget)
+        );
     }
 
     #[test]
@@ -129,14 +148,14 @@ mod tests {
         };
         let met = Accumulator::from_slice(&[1.0, 1.01, 0.99, 1.0]);
         assert_eq!(
-            next_round(&b, 100, 8, &[met], &[1.0], 0.0),
+            next_round(&b, 100, 8, &[met], &[1.0], 0.0, false),
             Err(Stopped::Budget)
         );
         let wide = Accumulator::from_slice(&[0.0, 2.0, 1.0, 1.0]);
-        let next = next_round(&b, 100, 8, &[wide], &[1.0], 0.0).unwrap();
+        let next = next_round(&b, 100, 8, &[wide], &[1.0], 0.0, false).unwrap();
         assert_eq!(next, 16);
         assert_eq!(
-            next_round(&b, 8, 8, &[wide], &[1.0], 0.0),
+            next_round(&b, 8, 8, &[wide], &[1.0], 0.0, false),
             Err(Stopped::Cap)
         );
     }

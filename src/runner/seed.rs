@@ -1,0 +1,116 @@
+//! Seeds: the one place where streams are derived. Every generator furnace draws from is
+//! keyed here, from the run's seed down to one batch:
+//!
+//! ```text
+//! run seed ──job──▶ job seed ──replica r──▶ replica seed ──batch b──▶ PCG64 stream
+//!                       └──pilot──▶ pilot seed (the bias budget's pilot run)
+//! ```
+//!
+//! Shard merging and the thread-count independence of every result rest on these
+//! functions returning the same bits forever: `tests` pins their outputs (golden values,
+//! as rand's `value_stability` tests do). Changing any of them changes every number that
+//! furnace reports for a given seed.
+
+use rand::SeedableRng;
+use rand_pcg::Pcg64;
+
+/// SplitMix64's output function (Steele, Lea & Flood, "Fast Splittable Pseudorandom
+/// Number Generators", OOPSLA 2014): a bijective mix of 64 bits.
+pub fn mix(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// The seed of a job (case, sensor, estimator) of a run seeded with `run`: each key
+/// folded in by `s ← mix(s ⊕ mix(k))`.
+pub fn job(run: u64, key: [u64; 3]) -> u64 {
+    key.iter().fold(mix(run), |s, &k| mix(s ^ mix(k)))
+}
+
+/// The seed of replica `r` of a job seeded with `job`.
+pub fn replica(job: u64, r: u32) -> u64 {
+    mix(job ^ mix(0x5EED_0000 + r as u64))
+}
+
+/// The seed of the pilot run that sizes a bias budget: a stream of its own, so the
+/// samples that are judged stay independent of how many of them were chosen.
+pub fn pilot(seed: u64) -> u64 {
+    seed ^ 0x9110_7000_0000_0001
+}
+
+/// The seed of the second estimator of a comparison, independent of the first's.
+pub fn second(seed: u64) -> u64 {
+    seed ^ 0x5DEE_CE66_D1CE_5EED
+}
+
+/// The seed of the second estimator's pilot in a comparison.
+pub fn second_pilot(seed: u64) -> u64 {
+    pilot(seed) ^ 0xB
+}
+
+/// The generator of batch `b` of a run seeded with `seed`: its 256-bit PCG seed (state
+/// and stream) is four SplitMix64 outputs keyed by `(seed, b)`, so no two batches share
+/// a state or a stream.
+pub fn batch_rng(seed: u64, batch: u64) -> Pcg64 {
+    let key = mix(seed) ^ mix(batch.wrapping_mul(0xD1B5_4A32_D192_ED03));
+    let mut bytes = [0u8; 32];
+    for (k, chunk) in bytes.chunks_exact_mut(8).enumerate() {
+        chunk.copy_from_slice(&mix(key.wrapping_add(k as u64)).to_le_bytes());
+    }
+    Pcg64::from_seed(bytes)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::RngCore;
+
+    /// Golden values: these outputs must never change (shards written by one build are
+    /// merged by another, and reports are compared across commits by seed).
+    #[test]
+    fn derivations_are_pinned() {
+        let got = [
+            mix(0),
+            mix(1),
+            job(1, [0, 0, 0]),
+            job(7, [3, 1, 4]),
+            replica(job(1, [0, 0, 0]), 0),
+            replica(job(1, [0, 0, 0]), 31),
+            pilot(1),
+            second(1),
+            second_pilot(1),
+        ];
+        let pinned = GOLDEN;
+        assert_eq!(got, pinned, "seed derivation changed: {got:#018x?}");
+    }
+
+    #[test]
+    fn batch_streams_are_pinned() {
+        let mut first = batch_rng(1, 0);
+        let mut other = batch_rng(1, 1);
+        let got = [first.next_u64(), first.next_u64(), other.next_u64()];
+        assert_eq!(got, GOLDEN_STREAM, "batch stream changed: {got:#018x?}");
+    }
+
+    /// Checked against an independent SplitMix64 in Python (`mix(0)` is SplitMix64's
+    /// well-known first output from state 0).
+    const GOLDEN: [u64; 9] = [
+        0xe220_a839_7b1d_cdaf,
+        0x910a_2dec_8902_5cc1,
+        0x0936_eb4e_e2ce_635c,
+        0xb8bc_7b6f_7c70_ead8,
+        0x0087_283b_6f7c_d31f,
+        0x0e47_8e40_c202_fdc4,
+        0x9110_7000_0000_0000,
+        0x5dee_ce66_d1ce_5eec,
+        0x9110_7000_0000_000b,
+    ];
+    /// The first outputs of PCG64 (rand_pcg's `Lcg128Xsl64`) on batches 0 and 1 of seed 1.
+    const GOLDEN_STREAM: [u64; 3] = [
+        0xf9bc_5fd5_e0eb_fff9,
+        0x6073_0fba_9ca8_aef9,
+        0x894f_1eac_a97a_b1fa,
+    ];
+}

@@ -1,0 +1,194 @@
+//! Budgets: how many samples a job takes, one type for the gate and for suite files.
+//!
+//! A bias budget is resolved into a sample count before sampling, from a pilot run on a
+//! stream of its own ([`crate::runner::seed::pilot`]): the count at which the one-sample
+//! test at level `α/m` per measurement (Bonferroni over the `m` measurements, a
+//! conservative stand-in for Holm) rejects a relative bias `b` with power `P`,
+//! `N = ((z₁₋α/2m + z_P) σ / (b |I|))²` ([`crate::stats::samples_to_detect`]).
+
+use crate::estimators::{estimate, Estimator};
+use crate::runner::{seed, Plan};
+use crate::scene::Scene;
+use crate::sensors::Sensor;
+use crate::stats::{power, samples_to_detect};
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+
+use super::StudyError;
+
+/// Samples of a bias budget's pilot unless it says otherwise.
+pub const DEFAULT_PILOT_SAMPLES: u64 = 20_000;
+
+/// The power a bias budget plans for unless it says otherwise.
+pub const DEFAULT_POWER: f64 = 0.9;
+
+/// How many samples an estimator takes.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum Budget {
+    /// Exactly this many samples (at least 2 per replica).
+    Samples(u64),
+    /// Sample until this much wall time has passed (not reproducible), at most
+    /// `max_samples`.
+    WallTime { seconds: f64, max_samples: u64 },
+    /// Sample until every measurement's relative standard error is at most
+    /// `relative_std_error`, at most `max_samples` (reproducible: checked between rounds
+    /// of whole batches).
+    TargetRse {
+        relative_std_error: f64,
+        max_samples: u64,
+    },
+    /// As many samples as it takes for the test to reject a relative bias `relative` of
+    /// any measurement with probability `power` (0.9 by default) at the case's α,
+    /// planned from a pilot of `pilot_samples` (20 000 by default), at most
+    /// `max_samples` (the report then states the lower power reached).
+    Bias {
+        relative: f64,
+        #[serde(default = "default_power")]
+        power: f64,
+        max_samples: u64,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        pilot_samples: Option<u64>,
+    },
+}
+
+fn default_power() -> f64 {
+    DEFAULT_POWER
+}
+
+impl Budget {
+    /// The most samples it can take.
+    pub fn cap(&self) -> u64 {
+        match *self {
+            Budget::Samples(n) => n,
+            Budget::WallTime { max_samples, .. }
+            | Budget::TargetRse { max_samples, .. }
+            | Budget::Bias { max_samples, .. } => max_samples,
+        }
+    }
+
+    /// Whether the same seed gives the same samples (a wall-time budget does not).
+    pub fn reproducible(&self) -> bool {
+        !matches!(self, Budget::WallTime { .. })
+    }
+}
+
+/// What a bias budget was resolved to.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BiasPlan {
+    /// The relative bias the plan is made to detect.
+    pub relative_bias: f64,
+    /// The power it was asked for.
+    pub target_power: f64,
+    /// The largest per-sample relative standard deviation over the measurements with a
+    /// non-zero expected value, from the pilot.
+    pub relative_std_dev: f64,
+    /// The samples that reach `target_power` (before the cap).
+    pub needed: u64,
+    /// The samples planned: `needed`, capped at the budget's `max_samples`.
+    pub samples: u64,
+    /// The probability that the test rejects a bias of `relative_bias` in the measurement
+    /// with the largest relative standard deviation, at `samples` (Bonferroni level
+    /// `α/m` per value).
+    pub power: f64,
+    /// The pilot's samples.
+    pub pilot_samples: u64,
+}
+
+impl BiasPlan {
+    /// The cap cut the plan short of its power.
+    pub fn capped(&self) -> bool {
+        self.samples < self.needed
+    }
+}
+
+/// Runs a pilot of `pilot_samples` on `pilot_seed`'s stream and plans the samples that
+/// reject a relative bias `relative_bias` with probability `target_power` at family-wise
+/// level `alpha` over the measurements, capped at `max_samples` (at least 2).
+#[allow(clippy::too_many_arguments)]
+pub fn plan_bias(
+    scene: &Scene,
+    sensor: &dyn Sensor,
+    estimator: &dyn Estimator,
+    expected: &[f64],
+    relative_bias: f64,
+    alpha: f64,
+    target_power: f64,
+    pilot_seed: u64,
+    pilot_samples: u64,
+    max_samples: u64,
+) -> Result<BiasPlan, StudyError> {
+    let pilot = estimate(
+        scene,
+        sensor,
+        estimator,
+        &Plan::new(pilot_seed, pilot_samples),
+    )?;
+    let m = expected.len().max(1);
+    let per_value_alpha = alpha / m as f64;
+    let relative_std_dev = pilot
+        .values
+        .iter()
+        .zip(expected)
+        .filter(|(_, &e)| e != 0.0)
+        .map(|(acc, &e)| acc.std_dev() / e.abs())
+        .fold(0.0, f64::max);
+    let needed = samples_to_detect(
+        relative_bias,
+        relative_std_dev,
+        per_value_alpha,
+        target_power,
+    )?
+    .max(2);
+    let samples = needed.min(max_samples).max(2);
+    let achieved = power(
+        relative_bias,
+        relative_std_dev / (samples as f64).sqrt(),
+        per_value_alpha,
+    )?;
+    Ok(BiasPlan {
+        relative_bias,
+        target_power,
+        relative_std_dev,
+        needed,
+        samples,
+        power: achieved,
+        pilot_samples,
+    })
+}
+
+/// [`plan_bias`] for a job seeded with `job_seed`: the pilot runs on
+/// [`seed::pilot`]`(job_seed)`.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn plan_job_bias(
+    scene: &Scene,
+    sensor: &dyn Sensor,
+    estimator: &dyn Estimator,
+    expected: &[f64],
+    budget: &Budget,
+    alpha: f64,
+    job_seed: u64,
+) -> Result<Option<BiasPlan>, StudyError> {
+    let Budget::Bias {
+        relative,
+        power,
+        max_samples,
+        pilot_samples,
+    } = *budget
+    else {
+        return Ok(None);
+    };
+    plan_bias(
+        scene,
+        sensor,
+        estimator,
+        expected,
+        relative,
+        alpha,
+        power,
+        seed::pilot(job_seed),
+        pilot_samples.unwrap_or(DEFAULT_PILOT_SAMPLES),
+        max_samples,
+    )
+    .map(Some)
+}

@@ -1,0 +1,106 @@
+//! The study engine through a suite: a bias budget is planned from its pilot, states its
+//! power in the outcome, and the same budget rejects a planted bug of the size it is
+//! planned for; a run and a merge of its shards are one engine.
+
+use furnace::gate::Verdict;
+use furnace::suite::{run_suite, Quiet, ResolvedSuite, RunOptions};
+use std::path::Path;
+use std::sync::atomic::AtomicBool;
+
+/// A furnace sphere (L = Le/(1 − ρ) = 2) with a 1 % bias budget, a correct path tracer
+/// and the same one with its cosine left out (a bias far above 1 %).
+const BIAS_SUITE: &str = r#"{
+  "name": "bias",
+  "seed": 3,
+  "cases": [
+    {
+      "name": "furnace",
+      "scene": {"furnace_sphere": {"radius": 1.0, "le": 1.0, "albedo": 0.5}},
+      "sensors": [{"radiance_meter": {"position": [0.1, 0.2, -0.3], "direction": [0, 1, 0]}}],
+      "estimators": ["path_bsdf", "path_nee", "planted_missing_cosine"],
+      "budget": {"bias": {"relative": 0.01, "power": 0.9, "max_samples": 2000000, "pilot_samples": 4000}},
+      "alpha": 1e-4,
+      "replicas": 4
+    }
+  ]
+}"#;
+
+#[test]
+fn a_bias_budget_plans_its_power_and_catches_the_bug() {
+    let suite = ResolvedSuite::from_text(BIAS_SUITE.into(), Path::new("bias.json")).unwrap();
+    let stop = AtomicBool::new(false);
+    let run = run_suite(
+        &suite,
+        &RunOptions {
+            seed: 3,
+            stop: &stop,
+        },
+        &Quiet,
+    )
+    .unwrap();
+    for o in &run.outcomes {
+        let plan = o.bias_plan.expect("a bias budget states its plan");
+        assert!(!plan.capped(), "{}: {plan:?}", o.estimator);
+        assert!(plan.power >= 0.9, "{}: {plan:?}", o.estimator);
+        // The samples taken are the planned ones (split into equal replicas).
+        assert!(
+            o.samples >= plan.samples && o.samples < plan.samples + 4,
+            "{o:?}"
+        );
+        let expected = if o.planted {
+            Verdict::Fail
+        } else {
+            Verdict::Pass
+        };
+        assert_eq!(o.verdict, expected, "{}: {:?}", o.estimator, o.reason);
+    }
+    // The bias plan reaches report.json.
+    let json = serde_json::to_value(&run.outcomes[0]).unwrap();
+    assert!(json["bias_plan"]["power"].as_f64().unwrap() >= 0.9);
+}
+
+#[test]
+fn a_capped_bias_budget_says_so() {
+    let capped = BIAS_SUITE.replace("\"max_samples\": 2000000", "\"max_samples\": 200");
+    let suite = ResolvedSuite::from_text(capped, Path::new("capped.json")).unwrap();
+    let stop = AtomicBool::new(false);
+    let run = run_suite(
+        &suite,
+        &RunOptions {
+            seed: 3,
+            stop: &stop,
+        },
+        &Quiet,
+    )
+    .unwrap();
+    let o = &run.outcomes[0];
+    let plan = o.bias_plan.unwrap();
+    assert!(
+        plan.capped() && plan.samples == 200 && plan.power < 0.9,
+        "{plan:?}"
+    );
+    assert_eq!(o.stopped, furnace::study::Stopped::Cap);
+}
+
+#[test]
+fn a_bias_budget_is_checked() {
+    for (from, to, field) in [
+        (
+            "\"relative\": 0.01",
+            "\"relative\": 0",
+            "budget.bias.relative",
+        ),
+        ("\"power\": 0.9", "\"power\": 1.5", "budget.bias.power"),
+        (
+            "\"pilot_samples\": 4000",
+            "\"pilot_samples\": 1",
+            "budget.bias.pilot_samples",
+        ),
+    ] {
+        let text = BIAS_SUITE.replace(from, to);
+        let e = ResolvedSuite::from_text(text, Path::new("bad.json"))
+            .expect_err("accepted")
+            .to_string();
+        assert!(e.contains(field), "{e}");
+    }
+}
