@@ -165,13 +165,44 @@ fn check_gates_estimates_from_another_program() {
     let dir = scratch("check");
     let lines: String = values(400, 3.0).iter().map(|v| format!("{v}\n")).collect();
     file(&dir, "good.txt", &format!("# from my renderer\n{lines}"));
-    let o = furnace(&dir, &["check", "--expected", "3", "good.txt"]);
+    // 400 estimates of σ ≈ 0.58 resolve a relative bias of about 5 %: a pass claims 10 %.
+    let o = furnace(
+        &dir,
+        &["check", "--expected", "3", "good.txt", "--bias", "0.1"],
+    );
     assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
     let out = stdout(&o);
     assert!(
-        out.contains("verdict: PASS") && out.contains("p-value: ") && out.contains("interval: ["),
+        out.contains("verdict: PASS")
+            && out.contains("p-value: ")
+            && out.contains("interval: [")
+            && out.contains("power 1.000 against a relative bias of 1e-1"),
         "{out}"
     );
+    // The same numbers cannot see the default 0.5 %: inconclusive (exit 3), saying what
+    // would settle it; `--inconclusive` maps that to a pass or a failure.
+    let o = furnace(&dir, &["check", "--expected", "3", "good.txt"]);
+    assert_eq!(o.status.code(), Some(3), "{}", stdout(&o));
+    assert!(
+        stdout(&o).contains("verdict: INCONCLUSIVE")
+            && stdout(&o).contains("samples for power 0.9"),
+        "{}",
+        stdout(&o)
+    );
+    for (rule, code) in [("pass", 0), ("fail", 1), ("status", 3)] {
+        let o = furnace(
+            &dir,
+            &[
+                "check",
+                "--expected",
+                "3",
+                "good.txt",
+                "--inconclusive",
+                rule,
+            ],
+        );
+        assert_eq!(o.status.code(), Some(code), "{rule}: {}", stdout(&o));
+    }
     let json = serde_json::to_string(&values(400, 3.2)).unwrap();
     file(&dir, "biased.json", &json);
     let o = furnace(
@@ -266,4 +297,34 @@ fn ctrl_c_writes_a_partial_report() {
     assert!(!report["not_run"].as_array().unwrap().is_empty());
     let md = std::fs::read_to_string(dir.join("out/report.md")).unwrap();
     assert!(md.contains("**Partial report**"));
+}
+
+#[test]
+fn a_run_without_the_power_it_claims_is_inconclusive_and_exits_3() {
+    let dir = scratch("inconclusive");
+    // The tiny suite's furnace claims 20 %: at 0.1 % its 6 000 samples have no power.
+    file(
+        &dir,
+        "strict.json",
+        &TINY.replacen("\"relative_bias\": 0.2}", "\"relative_bias\": 0.001}", 1),
+    );
+    let o = furnace(&dir, &["run", "strict.json"]);
+    assert_eq!(o.status.code(), Some(3), "{}{}", stdout(&o), stderr(&o));
+    let out = stdout(&o);
+    assert!(
+        out.contains("inconclusive") && out.contains("needs ≈"),
+        "{out}"
+    );
+    let report = read_json(&dir.join("reports/tiny/report.json"));
+    let inconclusive = report["cases"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|c| c["verdict"] == "inconclusive")
+        .count();
+    assert!(inconclusive > 0 && report["tally"]["inconclusive"] == inconclusive);
+    for (rule, code) in [("pass", 0), ("fail", 1)] {
+        let o = furnace(&dir, &["run", "strict.json", "--inconclusive", rule]);
+        assert_eq!(o.status.code(), Some(code), "{rule}");
+    }
 }

@@ -1,6 +1,6 @@
 //! `furnace merge`: the shards of one run into its report.
 
-use super::{bad_input, finish};
+use super::{bad_input, finish, Inconclusive};
 use crate::report::Report;
 use crate::suite::{merge_shards, ShardFile};
 use std::path::{Path, PathBuf};
@@ -17,7 +17,7 @@ fn read(part: &Path) -> Result<ShardFile, String> {
     serde_json::from_str(&text).map_err(|e| format!("{}: not a shard file: {e}", file.display()))
 }
 
-pub fn merge(parts: Vec<PathBuf>, out: Option<PathBuf>) -> ExitCode {
+pub fn merge(parts: Vec<PathBuf>, out: Option<PathBuf>, inconclusive: Inconclusive) -> ExitCode {
     let shards = match parts.iter().map(|p| read(p)).collect::<Result<Vec<_>, _>>() {
         Ok(s) => s,
         Err(e) => return bad_input(e),
@@ -27,5 +27,5 @@ pub fn merge(parts: Vec<PathBuf>, out: Option<PathBuf>) -> ExitCode {
         Err(e) => return bad_input(e),
     };
     let dir = out.unwrap_or_else(|| PathBuf::from("reports").join(&suite.suite.name));
-    finish(&Report::new(&suite, &run), &dir)
+    finish(&Report::new(&suite, &run), &dir, inconclusive)
 }

@@ -1,6 +1,7 @@
 //! The `furnace` command line: parses arguments, turns the library's typed errors into
 //! messages, and sets the exit code (0: every applicable case passed; 1: a case failed;
-//! 2: bad input; 130: interrupted by Ctrl-C with no failure so far, partial report written).
+//! 2: bad input; 3: none failed but some were inconclusive; 130: interrupted by Ctrl-C
+//! with no failure so far, partial report written).
 
 mod check;
 mod list;
@@ -47,11 +48,32 @@ impl std::str::FromStr for ShardArg {
     }
 }
 
+/// What an inconclusive verdict does to the exit status.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum Inconclusive {
+    /// Exit 3 when nothing failed but something was inconclusive.
+    #[default]
+    Status,
+    /// Count it as a pass (exit 0).
+    Pass,
+    /// Count it as a failure (exit 1).
+    Fail,
+}
+
+/// The exit status of a run with failures and inconclusive verdicts.
+pub(crate) fn exit_status(failed: bool, inconclusive: bool, rule: Inconclusive) -> ExitCode {
+    match (failed, inconclusive, rule) {
+        (true, _, _) | (false, true, Inconclusive::Fail) => ExitCode::from(1),
+        (false, true, Inconclusive::Status) => ExitCode::from(3),
+        _ => ExitCode::SUCCESS,
+    }
+}
+
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Runs a suite: samples every case, judges it, writes the report and its plots.
     #[command(
-        after_help = "Examples:\n  furnace run suites/quick.json\n  furnace run suites/standard.json --out /tmp/std --seed 7 --threads 2\n  furnace run suites/standard.json --shard 0/4   # writes reports/standard/shard-0-of-4/shard.json\n\nExit status: 0 every applicable case passed, 1 a case failed, 2 bad input, 130 interrupted with no failure (a partial report is written)."
+        after_help = "Examples:\n  furnace run suites/quick.json\n  furnace run suites/standard.json --out /tmp/std --seed 7 --threads 2\n  furnace run suites/standard.json --shard 0/4   # writes reports/standard/shard-0-of-4/shard.json\n\nExit status: 0 every applicable case passed, 1 a case failed, 2 bad input, 3 none failed but some were inconclusive (see --inconclusive), 130 interrupted with no failure (a partial report is written)."
     )]
     Run {
         /// The suite file (JSON; see suites/suite.schema.json).
@@ -68,6 +90,9 @@ pub enum Command {
         /// Run only shard I of N (0 ≤ I < N) and write its batches to shard.json, for `furnace merge`.
         #[arg(long, value_name = "I/N")]
         shard: Option<ShardArg>,
+        /// What an inconclusive verdict does to the exit status: `status` exits 3 when nothing failed, `pass` counts it as a pass, `fail` as a failure.
+        #[arg(long, value_enum, default_value_t = Inconclusive::Status)]
+        inconclusive: Inconclusive,
     },
     /// Merges the shards of a run into the report one unsharded run with the same seed gives.
     #[command(
@@ -80,13 +105,16 @@ pub enum Command {
         /// Output folder [default: reports/<suite name>/].
         #[arg(long)]
         out: Option<PathBuf>,
+        /// As for `run`.
+        #[arg(long, value_enum, default_value_t = Inconclusive::Status)]
+        inconclusive: Inconclusive,
     },
     /// Lists the named scenes and their parameters, the sensors, the estimators, and which estimators apply where.
     #[command(after_help = "Example:\n  furnace list")]
     List,
     /// Tests independent estimates made by another program against a closed form.
     #[command(
-        after_help = "Example:\n  my-renderer --spp 64 --runs 200 > estimates.txt\n  furnace check --expected 3.14159265 estimates.txt --alpha 1e-3\n\nFILE holds one estimate per line (# comments allowed) or a JSON array. Exit status: 0 pass, 1 fail, 2 bad input."
+        after_help = "Example:\n  my-renderer --spp 64 --runs 200 > estimates.txt\n  furnace check --expected 3.14159265 estimates.txt --alpha 1e-3\n\nFILE holds one estimate per line (# comments allowed) or a JSON array. A pass states its power against --bias; with less power than --power asks for the verdict is inconclusive. Exit status: 0 pass, 1 fail, 2 bad input, 3 inconclusive (see --inconclusive)."
     )]
     Check {
         /// The value the estimates' mean should be (e.g. a closed form from `furnace list`).
@@ -97,6 +125,15 @@ pub enum Command {
         /// The test's false-positive rate.
         #[arg(long, default_value_t = 1e-4)]
         alpha: f64,
+        /// The relative bias a pass claims to catch.
+        #[arg(long, default_value_t = 0.005)]
+        bias: f64,
+        /// The power a pass must have against --bias.
+        #[arg(long, default_value_t = 0.9)]
+        power: f64,
+        /// As for `run`.
+        #[arg(long, value_enum, default_value_t = Inconclusive::Status)]
+        inconclusive: Inconclusive,
     },
     /// Prints the JSON Schema of suite files (as committed in suites/suite.schema.json).
     #[command(after_help = "Example:\n  furnace schema > suites/suite.schema.json")]
@@ -113,14 +150,20 @@ pub fn main() -> ExitCode {
             seed,
             threads,
             shard,
+            inconclusive,
         } => run::run(run::RunArgs {
             suite,
             out,
             seed,
             threads,
             shard,
+            inconclusive,
         }),
-        Command::Merge { parts, out } => merge::merge(parts, out),
+        Command::Merge {
+            parts,
+            out,
+            inconclusive,
+        } => merge::merge(parts, out, inconclusive),
         Command::List => {
             print!("{}", list::list());
             ExitCode::SUCCESS
@@ -129,7 +172,19 @@ pub fn main() -> ExitCode {
             expected,
             file,
             alpha,
-        } => check::check(expected, &file, alpha),
+            bias,
+            power,
+            inconclusive,
+        } => check::check(
+            expected,
+            &file,
+            alpha,
+            crate::gate::Sensitivity {
+                relative_bias: bias,
+                power,
+            },
+            inconclusive,
+        ),
         Command::Schema => {
             print!("{}", crate::suite::schema_text());
             ExitCode::SUCCESS
@@ -144,7 +199,11 @@ pub(crate) fn bad_input(message: impl std::fmt::Display) -> ExitCode {
 }
 
 /// Writes `report` into `dir`, prints its summary, and returns the run's exit status.
-pub(crate) fn finish(report: &crate::report::Report, dir: &std::path::Path) -> ExitCode {
+pub(crate) fn finish(
+    report: &crate::report::Report,
+    dir: &std::path::Path,
+    inconclusive: Inconclusive,
+) -> ExitCode {
     print!("{}", report.summary());
     match report.write(dir) {
         Ok(files) => {
@@ -165,11 +224,12 @@ pub(crate) fn finish(report: &crate::report::Report, dir: &std::path::Path) -> E
             return ExitCode::from(2);
         }
     }
-    if report.tally.fail > 0 {
-        ExitCode::from(1)
-    } else if report.partial {
-        ExitCode::from(130)
-    } else {
-        ExitCode::SUCCESS
+    if report.tally.fail == 0 && report.partial {
+        return ExitCode::from(130);
     }
+    exit_status(
+        report.tally.fail > 0,
+        report.tally.inconclusive > 0,
+        inconclusive,
+    )
 }

@@ -1,7 +1,7 @@
 //! `furnace run`: a whole suite, or one shard of it.
 
 use super::progress::Bar;
-use super::{bad_input, finish, ShardArg};
+use super::{bad_input, finish, Inconclusive, ShardArg};
 use crate::report::{write_atomically, Report};
 use crate::runner::Shard;
 use crate::suite::{planned_samples, run_shard, run_suite, ResolvedSuite, RunOptions};
@@ -16,6 +16,7 @@ pub struct RunArgs {
     pub seed: Option<u64>,
     pub threads: Option<usize>,
     pub shard: Option<ShardArg>,
+    pub inconclusive: Inconclusive,
 }
 
 /// The flag Ctrl-C sets: sampling stops between batches and what finished is reported.
@@ -57,7 +58,11 @@ pub fn run(args: RunArgs) -> ExitCode {
                 Ok(r) => r,
                 Err(e) => return bad_input(e),
             };
-            finish(&Report::new(&suite, &run), &args.out.unwrap_or(base))
+            finish(
+                &Report::new(&suite, &run),
+                &args.out.unwrap_or(base),
+                args.inconclusive,
+            )
         }
         Some(ShardArg { index, count }) => {
             let shard = Shard { index, count };

@@ -8,7 +8,7 @@
 
 use super::{
     check_estimator, compare_estimators, compare_with_plans, plan_comparison, plan_for_bias,
-    Comparison, GateConfig, GateError, GatePlan, GateReport,
+    Comparison, GateConfig, GateError, GatePlan, GateReport, Sensitivity,
 };
 use crate::estimators::Estimator;
 use crate::runner::Plan;
@@ -85,6 +85,14 @@ impl<'a> Gate<'a> {
         self
     }
 
+    /// What a pass claims: [`Gate::bias`] rejected with [`Gate::power`].
+    pub fn sensitivity(&self) -> Sensitivity {
+        Sensitivity {
+            relative_bias: self.relative_bias,
+            power: self.power,
+        }
+    }
+
     /// The budget for `estimator`: fixed, or planned from a pilot.
     pub fn plan(&self, estimator: &dyn Estimator) -> Result<GatePlan, GateError> {
         match self.samples {
@@ -104,6 +112,7 @@ impl<'a> Gate<'a> {
                 config: GateConfig {
                     plan: Plan::new(self.seed, n),
                     alpha: self.alpha,
+                    sensitivity: self.sensitivity(),
                 },
                 bias: None,
             }),
@@ -119,6 +128,7 @@ impl<'a> Gate<'a> {
             GateConfig {
                 plan: Plan::new(self.seed, 2),
                 alpha: self.alpha,
+                sensitivity: self.sensitivity(),
             }
         };
         check_estimator(self.scene, self.sensor, estimator, &self.expected, &config)
@@ -163,6 +173,7 @@ impl<'a> Gate<'a> {
                 &GateConfig {
                     plan: Plan::new(self.seed, n.unwrap_or(2)),
                     alpha: self.alpha,
+                    sensitivity: self.sensitivity(),
                 },
             ),
         }

@@ -19,11 +19,13 @@
 
 mod builder;
 mod compare;
+mod judge;
 mod outcome;
 mod plan;
 
 pub use builder::Gate;
 pub use compare::{compare_estimators, compare_with_plans, Comparison};
+pub use judge::{judge, power_statement, PowerStatement, Sensitivity};
 pub use outcome::{CaseOutcome, JobLabels, MeasurementOutcome, SLOPE_LEVEL};
 pub use plan::{plan_comparison, plan_for_bias, ComparisonPlan, GatePlan};
 
@@ -31,7 +33,7 @@ use crate::estimators::{Applicability, Estimate, EstimateError, Estimator};
 use crate::runner::Plan;
 use crate::scene::Scene;
 use crate::sensors::Sensor;
-use crate::stats::{holm_bonferroni, one_sample_t_test, OneSampleResult, StatsError};
+use crate::stats::{holm_bonferroni, OneSampleResult, StatsError};
 use crate::study::{drive, Budget, Job, JobPlan, Live, StudyError};
 use serde::Serialize;
 use std::fmt;
@@ -79,12 +81,27 @@ impl fmt::Display for Verdict {
     }
 }
 
-/// How a gate samples and at what family-wise level it rejects.
+/// How a gate samples, at what family-wise level it rejects, and what a pass must be
+/// able to see.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct GateConfig {
     pub plan: Plan,
     /// The probability that a correct estimator fails this gate (over all its measurements).
     pub alpha: f64,
+    /// The bias a pass claims to catch, and with what power.
+    pub sensitivity: Sensitivity,
+}
+
+impl GateConfig {
+    /// `plan` at level `alpha`, a pass claiming the default [`Sensitivity`] (0.5 % with
+    /// power 0.9).
+    pub fn new(plan: Plan, alpha: f64) -> Self {
+        Self {
+            plan,
+            alpha,
+            sensitivity: Sensitivity::default(),
+        }
+    }
 }
 
 #[derive(Debug, Error)]
@@ -119,6 +136,9 @@ pub struct GateReport {
     pub expected: Vec<f64>,
     /// One test per value of `estimate.values`.
     pub tests: Vec<OneSampleResult>,
+    /// The power the tests had against the bias a pass claims to catch (`None` when not
+    /// applicable).
+    pub power: Option<PowerStatement>,
 }
 
 impl GateReport {
@@ -142,6 +162,9 @@ impl fmt::Display for GateReport {
                 self.p_value,
                 self.alpha
             )?;
+        }
+        if let (Verdict::Pass, Some(power)) = (self.verdict, &self.power) {
+            write!(f, "; {power}")?;
         }
         Ok(())
     }
@@ -174,10 +197,11 @@ pub fn check_estimator(
             estimate: None,
             expected: expected.to_vec(),
             tests: Vec::new(),
+            power: None,
         });
     }
     let est = run_plan(scene, sensor, estimator, &config.plan, config.alpha)?;
-    judge(est, expected, config.alpha)
+    judge(est, expected, config.alpha, &config.sensitivity)
 }
 
 /// Samples `plan` through the study engine as a job of one replica.
@@ -220,65 +244,6 @@ pub(crate) fn run_plan(
     });
     est.seconds = clock();
     Ok(est)
-}
-
-/// Tests a finished estimate against `expected` at family-wise level `alpha`.
-pub fn judge(est: Estimate, expected: &[f64], alpha: f64) -> Result<GateReport, GateError> {
-    if expected.len() != est.values.len() {
-        return Err(GateError::ExpectedCount {
-            expected: expected.len(),
-            values: est.values.len(),
-        });
-    }
-    let non_finite = est.non_finite();
-    let tests = match est
-        .values
-        .iter()
-        .zip(expected)
-        .map(|(acc, &e)| one_sample_t_test(acc, e, alpha))
-        .collect::<Result<Vec<_>, _>>()
-    {
-        Ok(tests) => tests,
-        // A value with too few finite samples to test: the non-finite ones are the reason.
-        Err(_) if non_finite > 0 => Vec::new(),
-        Err(e) => return Err(e.into()),
-    };
-    let p: Vec<f64> = tests.iter().map(|t| t.p_value).collect();
-    let (family_p, rejected) = holm_family(&p, alpha)?;
-    let reason = if non_finite > 0 {
-        Some(format!(
-            "{non_finite} non-finite samples (NaN or ±∞) among {} samples",
-            est.samples
-        ))
-    } else if est.misplaced > 0 {
-        Some(misplaced_reason(&est))
-    } else if let Some(&worst) = rejected.first() {
-        let (j, k) = (worst / est.terms, worst % est.terms);
-        let which = match (est.measurements(), est.terms) {
-            (1, 1) => String::new(),
-            (_, 1) => format!("measurement {j}: "),
-            _ => format!("measurement {j}, bounce {k}: "),
-        };
-        Some(format!(
-            "{} of {} values rejected (Holm, family-wise α = {alpha:e}); worst, {which}{}",
-            rejected.len(),
-            tests.len(),
-            tests[worst]
-        ))
-    } else {
-        None
-    };
-    Ok(GateReport {
-        estimator: est.estimator.clone(),
-        sensor: est.sensor.clone(),
-        verdict: Verdict::from_reason(&reason),
-        reason,
-        p_value: family_p,
-        alpha,
-        expected: expected.to_vec(),
-        tests,
-        estimate: Some(est),
-    })
 }
 
 /// Holm's step-down procedure over a family of p-values at level `alpha`: the family's

@@ -3,7 +3,7 @@
 //! replicas. Pure statistics, from what the study engine sampled: the report only
 //! formats these.
 
-use super::{judge, Verdict};
+use super::{judge, PowerStatement, Sensitivity, Verdict};
 use crate::stats::{efficiency, loglog_slope, SlopeFit};
 use crate::study::{BiasPlan, CurvePoint, Job, JobPlan, Sampled, Stopped};
 use serde::Serialize;
@@ -83,6 +83,9 @@ pub struct CaseOutcome {
     /// samples needed and planned (`None` for other budgets).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub bias_plan: Option<BiasPlan>,
+    /// The power the test had against the bias a pass claims to catch.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub power: Option<PowerStatement>,
     /// Slope of `ln RMSE` against `ln N` (−1/2 for Monte Carlo) with its interval.
     pub convergence: Option<SlopeFit>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -133,6 +136,7 @@ impl CaseOutcome {
             time_per_sample: None,
             efficiency: None,
             bias_plan: None,
+            power: None,
             convergence: None,
             convergence_note: None,
             curve: Vec::new(),
@@ -153,7 +157,13 @@ impl CaseOutcome {
     }
 
     /// The outcome of what the engine sampled for `job` under `plan`.
-    pub fn judged(labels: &JobLabels, job: &Job, plan: &JobPlan, sampled: &Sampled) -> Self {
+    pub fn judged(
+        labels: &JobLabels,
+        job: &Job,
+        plan: &JobPlan,
+        sampled: &Sampled,
+        sensitivity: &Sensitivity,
+    ) -> Self {
         let mut out = Self::blank(labels, job, Verdict::Fail, None, sampled.stopped);
         out.bias_plan = plan.bias;
         let (Some(pooled), Some(est)) = (&sampled.pooled, sampled.estimate(job)) else {
@@ -175,11 +185,12 @@ impl CaseOutcome {
         }
         let t = pooled.seconds / samples.max(1) as f64;
         out.time_per_sample = Some(t);
-        match judge(est, job.expected, job.alpha) {
+        match judge(est, job.expected, job.alpha, sensitivity) {
             Ok(g) => {
                 out.verdict = g.verdict;
                 out.reason = g.reason.clone();
                 out.p_value = g.p_value;
+                out.power = g.power;
                 let worst = (0..g.tests.len())
                     .min_by(|&a, &b| g.tests[a].p_value.total_cmp(&g.tests[b].p_value))
                     .unwrap_or(0);

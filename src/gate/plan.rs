@@ -61,6 +61,10 @@ pub fn plan_for_bias(
         config: GateConfig {
             plan: Plan::new(seed, bias.samples),
             alpha,
+            sensitivity: super::Sensitivity {
+                relative_bias,
+                power: target_power,
+            },
         },
         bias: Some(bias),
     })

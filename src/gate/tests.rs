@@ -77,7 +77,8 @@ fn an_all_nan_value_fails_with_its_reason_rather_than_erroring() {
         diagnostics: Vec::new(),
         misplaced: 0,
     };
-    let report = judge(est, &[1.0], 1e-4).expect("a verdict, not an error");
+    let report =
+        judge(est, &[1.0], 1e-4, &Sensitivity::default()).expect("a verdict, not an error");
     assert_eq!(report.verdict, Verdict::Fail);
     assert!(report.reason.unwrap().contains("10 non-finite"));
 }

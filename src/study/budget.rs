@@ -16,6 +16,14 @@ use serde::{Deserialize, Serialize};
 
 use super::StudyError;
 
+/// The factor on the pilot's standard deviation a plan is made for. The verdict states
+/// the power from the run's own σ, which scatters around the pilot's (a pilot of 20 000
+/// samples of a light-tailed estimator has σ to within a few per cent), so a plan made
+/// for exactly the requested power would fall just short of it in about half the runs
+/// and be inconclusive; 10 % more σ (21 % more samples) puts the power reached above
+/// the requested one unless the run's σ exceeds the pilot's by 10 %.
+pub const PILOT_MARGIN: f64 = 1.1;
+
 /// Samples of a bias budget's pilot unless it says otherwise.
 pub const DEFAULT_PILOT_SAMPLES: u64 = 20_000;
 
@@ -104,7 +112,8 @@ impl BiasPlan {
 
 /// Runs a pilot of `pilot_samples` on `pilot_seed`'s stream and plans the samples that
 /// reject a relative bias `relative_bias` with probability `target_power` at family-wise
-/// level `alpha` over the measurements, capped at `max_samples` (at least 2).
+/// level `alpha` over the measurements for a standard deviation [`PILOT_MARGIN`] times
+/// the pilot's, capped at `max_samples` (at least 2).
 #[allow(clippy::too_many_arguments)]
 pub fn plan_bias(
     scene: &Scene,
@@ -135,7 +144,7 @@ pub fn plan_bias(
         .fold(0.0, f64::max);
     let needed = samples_to_detect(
         relative_bias,
-        relative_std_dev,
+        relative_std_dev * PILOT_MARGIN,
         per_value_alpha,
         target_power,
     )?

@@ -223,8 +223,6 @@ fn pool<'r>(replicas: impl Iterator<Item = &'r BatchTally>) -> Option<BatchTally
 pub struct Sampled {
     /// Every replica pooled; `None` when nothing was sampled.
     pub pooled: Option<BatchTally>,
-    /// Each replica's own tally, in replica order (the replicas that sampled anything).
-    pub replicas: Vec<BatchTally>,
     pub samples: u64,
     /// Batches per replica in the last complete round.
     pub batches: u64,
@@ -301,11 +299,18 @@ pub fn drive(
         done = target;
     };
     let curve = curve(plan, &replicas, done, expected);
-    let tallies: Vec<BatchTally> = replicas.iter().filter_map(|r| r.tally.clone()).collect();
+    let samples = replicas.iter().map(|r| r.samples).sum();
+    // Pooled in replica order, each replica's tally dropped as soon as it is merged.
+    let mut pooled: Option<BatchTally> = None;
+    for t in replicas.into_iter().filter_map(|r| r.tally) {
+        match &mut pooled {
+            None => pooled = Some(t),
+            Some(p) => p.merge(&t),
+        }
+    }
     Ok(Sampled {
-        pooled: pool(tallies.iter()),
-        samples: replicas.iter().map(|r| r.samples).sum(),
-        replicas: tallies,
+        pooled,
+        samples,
         batches: done,
         stopped,
         curve,

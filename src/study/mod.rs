@@ -21,7 +21,7 @@ mod plan;
 mod schedule;
 
 pub(crate) use budget::plan_job_bias;
-pub use budget::{plan_bias, BiasPlan, Budget, DEFAULT_PILOT_SAMPLES, DEFAULT_POWER};
+pub use budget::{plan_bias, BiasPlan, Budget, DEFAULT_PILOT_SAMPLES, DEFAULT_POWER, PILOT_MARGIN};
 pub use engine::{drive, CurvePoint, Live, Recorded, Sampled, Source, ROUNDING};
 pub use job::Job;
 pub use plan::{JobPlan, Streams};

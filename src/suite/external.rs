@@ -3,7 +3,7 @@
 //! against a closed form. Non-finite values (`NaN`, `inf`) are counted, and fail the gate.
 
 use crate::estimators::Estimate;
-use crate::gate::{judge, GateError, GateReport};
+use crate::gate::{judge, GateError, GateReport, Sensitivity};
 use crate::stats::Accumulator;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
@@ -89,6 +89,7 @@ pub fn check_external(
     values: &ExternalValues,
     expected: f64,
     alpha: f64,
+    sensitivity: &Sensitivity,
 ) -> Result<GateReport, GateError> {
     let acc: Accumulator = values.values.iter().copied().collect();
     let est = Estimate {
@@ -101,5 +102,5 @@ pub fn check_external(
         diagnostics: Vec::new(),
         misplaced: 0,
     };
-    judge(est, &[expected], alpha)
+    judge(est, &[expected], alpha, sensitivity)
 }

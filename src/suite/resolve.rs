@@ -54,12 +54,11 @@ impl ResolvedSuite {
     /// Resolves suite text; `path` names it in errors.
     pub fn from_text(text: String, path: &Path) -> Result<Self, SuiteError> {
         let suite = Suite::parse(&text, path)?;
-        let locator = Locator::new(&text);
         let cases = suite
             .cases
             .iter()
             .enumerate()
-            .map(|(i, c)| resolve_case(i, c).map_err(|e| located(path, &locator, e)))
+            .map(|(i, c)| resolve_case(i, c).map_err(|e| located(path, &Locator::new(&text), e)))
             .collect::<Result<Vec<_>, _>>()?;
         Ok(Self {
             file: path.to_owned(),

@@ -146,6 +146,7 @@ impl<'s> SuiteJob<'s> {
             &job,
             plan,
             &sampled,
+            &self.case.spec.sensitivity(),
         )))
     }
 }

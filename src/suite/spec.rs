@@ -5,6 +5,7 @@ use super::estimators::EstimatorName;
 use super::locate::{JsonPath, Locator};
 use super::scenes::SceneSpec;
 use super::sensors::SensorSpec;
+use crate::gate::Sensitivity;
 pub use crate::study::Budget;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
@@ -61,6 +62,30 @@ pub struct Case {
     /// from the budget so each replica has at least 32 batches.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub batch_size: Option<u64>,
+    /// What a pass claims to catch: a relative bias rejected with a power (by default
+    /// 0.005 with power 0.9, or a bias budget's own). A pass with less power is
+    /// inconclusive.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sensitivity: Option<Sensitivity>,
+}
+
+impl Case {
+    /// The bias a pass claims to catch: the case's, a bias budget's, or the default.
+    pub fn sensitivity(&self) -> Sensitivity {
+        match (self.sensitivity, self.budget) {
+            (Some(s), _) => s,
+            (
+                None,
+                Budget::Bias {
+                    relative, power, ..
+                },
+            ) => Sensitivity {
+                relative_bias: relative,
+                power,
+            },
+            _ => Sensitivity::default(),
+        }
+    }
 }
 
 /// The expected values of a case's measurements.
@@ -149,9 +174,12 @@ impl Suite {
     /// Parses suite text and checks every field's range; `path` names it in errors.
     /// Checks that need the scene built (sensors on primitives, closed forms) are made
     /// by `suite::resolve`.
+    ///
+    /// The text is scanned for the places of its values only when there is an error to
+    /// place (the scan's memory grows with the number of values).
     pub fn parse(text: &str, path: &Path) -> Result<Self, SuiteError> {
-        let locator = Locator::new(text);
         let suite: Suite = serde_json::from_str(text).map_err(|e| {
+            let locator = Locator::new(text);
             let (line, column) = (e.line(), e.column());
             let field = locator
                 .path_at(locator.offset(line, column))
@@ -164,7 +192,9 @@ impl Suite {
                 message: strip_position(&e.to_string()),
             }
         })?;
-        suite.check().map_err(|e| located(path, &locator, e))?;
+        suite
+            .check()
+            .map_err(|e| located(path, &Locator::new(text), e))?;
         Ok(suite)
     }
 
@@ -223,6 +253,17 @@ impl Case {
             }
         }
         check_budget(&self.budget, &at.key("budget"), self.replicas)?;
+        if let Some(s) = &self.sensitivity {
+            let at = at.key("sensitivity");
+            check::within(
+                &at,
+                "relative_bias",
+                s.relative_bias,
+                |v| v > 0.0 && v < 1.0,
+                "(0, 1)",
+            )?;
+            check::within(&at, "power", s.power, |v| v > 0.0 && v < 1.0, "(0, 1)")?;
+        }
         self.scene
             .recipe()
             .check(&at.key("scene").key(self.scene.name()))?;

@@ -22,6 +22,7 @@ pub const TINY: &str = r#"{
       "estimators": ["path_nee", "particle_connect"],
       "budget": {"samples": 6000},
       "alpha": 1e-4,
+      "sensitivity": {"relative_bias": 0.2},
       "replicas": 3,
       "batch_size": 128
     },
@@ -32,6 +33,7 @@ pub const TINY: &str = r#"{
       "estimators": ["path_nee", "particle_connect"],
       "budget": {"target_rse": {"relative_std_error": 0.01, "max_samples": 100000}},
       "alpha": 1e-4,
+      "sensitivity": {"relative_bias": 0.25},
       "replicas": 4,
       "batch_size": 256
     }

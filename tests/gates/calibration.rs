@@ -34,10 +34,7 @@ fn p_values(e: &dyn Estimator) -> Vec<(f64, f64, f64)> {
     let case = &furnace_sphere_cases()[1];
     (0..SEEDS)
         .map(|seed| {
-            let config = GateConfig {
-                plan: Plan::new(0xCA11_B000 + seed, SAMPLES),
-                alpha: alpha(),
-            };
+            let config = GateConfig::new(Plan::new(0xCA11_B000 + seed, SAMPLES), alpha());
             let r = check_estimator(
                 &case.scene,
                 case.sensor.as_ref(),

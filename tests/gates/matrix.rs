@@ -308,10 +308,7 @@ pub fn run_cases(cases: Vec<Case>) -> Vec<Row> {
                         case.label(),
                         n.short
                     );
-                    let config = GateConfig {
-                        plan: Plan::new(1, 2),
-                        alpha: alpha(),
-                    };
+                    let config = GateConfig::new(Plan::new(1, 2), alpha());
                     let r = check_estimator(
                         &case.scene,
                         case.sensor.as_ref(),

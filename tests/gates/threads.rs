@@ -39,10 +39,7 @@ fn gates_are_bit_identical_in_pools_of_one_and_two_threads() {
     let lobe = &lobe_furnace_cases()[2];
     // 2 pixels each, 5 batches of 4096 with a short last one.
     let run = |seed| {
-        let config = GateConfig {
-            plan: Plan::new(seed, 18_000),
-            alpha: alpha(),
-        };
+        let config = GateConfig::new(Plan::new(seed, 18_000), alpha());
         let a = check_estimator(
             &rect.scene,
             rect.sensor.as_ref(),

@@ -1,0 +1,235 @@
+//! The verdict on a finished estimate: pass, fail or inconclusive, with the reason, and
+//! the power the test had.
+//!
+//! A pass must mean the test could have failed: it states its power against the
+//! relative bias it claims to catch ([`Sensitivity`]), and a pass whose power falls
+//! short of the power asked for is [`Verdict::Inconclusive`], with the samples that
+//! would settle it. Power is that of the two-sided test at the Bonferroni level `α/m`
+//! per value (a lower bound on Holm's), for the measurement with the largest relative
+//! standard error, in the normal approximation ([`crate::stats::power`]).
+
+use super::{holm_family, misplaced_reason, GateError, GateReport, Verdict};
+use crate::estimators::Estimate;
+use crate::stats::{normal_isf, one_sample_t_test, power, StatsError};
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// What a pass claims to be able to see: a relative bias `relative_bias` of any one
+/// value rejected with probability at least `power`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Sensitivity {
+    /// In (0, 1); 0.005 by default.
+    pub relative_bias: f64,
+    /// In (0, 1); 0.9 by default.
+    #[serde(default = "default_power")]
+    pub power: f64,
+}
+
+fn default_power() -> f64 {
+    0.9
+}
+
+impl Default for Sensitivity {
+    fn default() -> Self {
+        Self {
+            relative_bias: 0.005,
+            power: 0.9,
+        }
+    }
+}
+
+/// The power a test had, from the run's own standard errors and sample count.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct PowerStatement {
+    /// The relative bias the power is stated against.
+    pub relative_bias: f64,
+    /// The power asked for.
+    pub requested: f64,
+    /// The probability that a bias of `relative_bias` in the least resolved value would
+    /// have been rejected; `None` when no value has a non-zero expected value.
+    pub achieved: Option<f64>,
+    /// The smallest relative bias rejected with probability `requested` (the test's
+    /// resolution); `None` as for `achieved`.
+    pub resolution: Option<f64>,
+    /// The samples at which `relative_bias` is rejected with probability `requested`
+    /// (`None` as for `achieved`).
+    pub needed_samples: Option<u64>,
+    /// Values whose expected value is 0: a multiplicative bias leaves them 0, so their
+    /// test cannot see one.
+    pub zero_expected: usize,
+}
+
+impl PowerStatement {
+    /// The test had the power it was asked for.
+    pub fn sufficient(&self) -> bool {
+        self.achieved.is_some_and(|p| p >= self.requested)
+    }
+}
+
+impl fmt::Display for PowerStatement {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match (self.achieved, self.resolution) {
+            (Some(p), Some(r)) => write!(
+                f,
+                "power {p:.3} against a relative bias of {:e} (resolution {r:.2e} at power {})",
+                self.relative_bias, self.requested
+            ),
+            _ => write!(f, "no power against a multiplicative bias"),
+        }
+    }
+}
+
+/// The power of the tests of `est` against `sensitivity` at family-wise `alpha` over its
+/// values.
+pub fn power_statement(
+    est: &Estimate,
+    expected: &[f64],
+    alpha: f64,
+    sensitivity: &Sensitivity,
+) -> Result<PowerStatement, GateError> {
+    let m = expected.len().max(1);
+    let per_value = alpha / m as f64;
+    let z = normal_isf(0.5 * per_value).map_err(StatsError::from)?
+        + normal_isf(1.0 - sensitivity.power).map_err(StatsError::from)?;
+    let mut worst: Option<f64> = None;
+    let mut zero_expected = 0;
+    for (acc, &e) in est.values.iter().zip(expected) {
+        if e == 0.0 {
+            zero_expected += 1;
+            continue;
+        }
+        let se = acc.std_error();
+        let relative = if se.is_finite() {
+            se / e.abs()
+        } else {
+            f64::INFINITY
+        };
+        worst = Some(worst.map_or(relative, |w: f64| w.max(relative)));
+    }
+    let (achieved, resolution, needed_samples) = match worst {
+        None => (None, None, None),
+        Some(rse) => {
+            let achieved = if rse == 0.0 {
+                1.0
+            } else if rse.is_finite() {
+                power(sensitivity.relative_bias, rse, per_value)?
+            } else {
+                0.0
+            };
+            let resolution = z * rse;
+            let needed = if rse.is_finite() {
+                let scale = (resolution / sensitivity.relative_bias).powi(2);
+                Some((est.samples.max(1) as f64 * scale).ceil().max(2.0) as u64)
+            } else {
+                None
+            };
+            (Some(achieved), Some(resolution), needed)
+        }
+    };
+    Ok(PowerStatement {
+        relative_bias: sensitivity.relative_bias,
+        requested: sensitivity.power,
+        achieved,
+        resolution,
+        needed_samples,
+        zero_expected,
+    })
+}
+
+/// Tests a finished estimate against `expected` at family-wise level `alpha`, stating
+/// the power against `sensitivity`.
+///
+/// Fail: non-finite samples, contributions to values that do not exist, or a value
+/// rejected (Holm). Inconclusive: no value rejected, but the test lacked the power asked
+/// for, or no value could see a multiplicative bias (every expected value 0). Pass:
+/// neither.
+pub fn judge(
+    est: Estimate,
+    expected: &[f64],
+    alpha: f64,
+    sensitivity: &Sensitivity,
+) -> Result<GateReport, GateError> {
+    if expected.len() != est.values.len() {
+        return Err(GateError::ExpectedCount {
+            expected: expected.len(),
+            values: est.values.len(),
+        });
+    }
+    let non_finite = est.non_finite();
+    let tests = match est
+        .values
+        .iter()
+        .zip(expected)
+        .map(|(acc, &e)| one_sample_t_test(acc, e, alpha))
+        .collect::<Result<Vec<_>, _>>()
+    {
+        Ok(tests) => tests,
+        // A value with too few finite samples to test: the non-finite ones are the reason.
+        Err(_) if non_finite > 0 => Vec::new(),
+        Err(e) => return Err(e.into()),
+    };
+    let p: Vec<f64> = tests.iter().map(|t| t.p_value).collect();
+    let (family_p, rejected) = holm_family(&p, alpha)?;
+    let power = power_statement(&est, expected, alpha, sensitivity)?;
+    let (verdict, reason) = if non_finite > 0 {
+        (
+            Verdict::Fail,
+            Some(format!(
+                "{non_finite} non-finite samples (NaN or ±∞) among {} samples",
+                est.samples
+            )),
+        )
+    } else if est.misplaced > 0 {
+        (Verdict::Fail, Some(misplaced_reason(&est)))
+    } else if let Some(&worst) = rejected.first() {
+        let (j, k) = (worst / est.terms, worst % est.terms);
+        let which = match (est.measurements(), est.terms) {
+            (1, 1) => String::new(),
+            (_, 1) => format!("measurement {j}: "),
+            _ => format!("measurement {j}, bounce {k}: "),
+        };
+        (
+            Verdict::Fail,
+            Some(format!(
+                "{} of {} values rejected (Holm, family-wise α = {alpha:e}); worst, {which}{}",
+                rejected.len(),
+                tests.len(),
+                tests[worst]
+            )),
+        )
+    } else if power.achieved.is_none() {
+        (
+            Verdict::Inconclusive,
+            Some(format!(
+                "every expected value is 0: a multiplicative bias of any size leaves them 0, so this test cannot detect one (measure something the estimator can see)"
+            )),
+        )
+    } else if !power.sufficient() {
+        let needed = power.needed_samples.map_or("more samples".into(), |n| {
+            format!("≈ {n:.2e} samples", n = n as f64)
+        });
+        (
+            Verdict::Inconclusive,
+            Some(format!(
+                "no value rejected, but the test had {power} < {} asked for: needs {needed} for power {} at a relative bias of {:e}",
+                power.requested, power.requested, power.relative_bias
+            )),
+        )
+    } else {
+        (Verdict::Pass, None)
+    };
+    Ok(GateReport {
+        estimator: est.estimator.clone(),
+        sensor: est.sensor.clone(),
+        verdict,
+        reason,
+        p_value: family_p,
+        alpha,
+        expected: expected.to_vec(),
+        tests,
+        power: Some(power),
+        estimate: Some(est),
+    })
+}
