@@ -11,13 +11,12 @@ mod error;
 mod features;
 mod model;
 pub mod named;
+pub mod quadrature;
 pub mod shape;
 mod surface;
 
 #[cfg(test)]
 mod features_tests;
-#[cfg(test)]
-pub(crate) mod quadrature;
 #[cfg(test)]
 pub(crate) mod radiosity;
 #[cfg(test)]

@@ -3,9 +3,11 @@
 //! hemisphere, so `⟨We, Li⟩ = (1/|A|) ∫_A ∫ Li cos θ dσ dA` (operator-formulation note,
 //! "starting a measurement from the sensor"). It lies on the surface and occludes nothing.
 
-use super::error::SensorError;
+use super::closed_form::{integrate_measurements, Missing};
+use super::error::{ClosedFormError, SensorError};
 use super::region::{PrimitiveRegion, Region};
 use super::{Connection, Sensor, SensorDeltas, SensorRay, StartImportance};
+use crate::scene::named::AnalyticScene;
 use crate::scene::shape::Shape;
 use crate::scene::{PrimitiveId, Scene, SurfacePoint};
 use crate::space::measure::area_to_solid_angle;
@@ -69,9 +71,13 @@ impl IrradianceMeter {
         })
     }
 
-    /// `|A|`.
+    /// `|A|`, the area of the region.
     pub fn area(&self) -> f64 {
         self.area
+    }
+    /// The region it averages over; its front side is [`Region::normal_at`].
+    pub fn region(&self) -> &dyn Region {
+        self.region.as_ref()
     }
     /// A meter over the whole surface of primitive `on` (front side along its normal).
     pub fn whole(scene: &Scene, on: PrimitiveId) -> Result<Self, SensorError> {
@@ -88,6 +94,7 @@ impl IrradianceMeter {
             PrimitiveRegion::new(scene.primitive(on).shape.clone()),
         )
     }
+    /// The primitive it lies on.
     pub fn primitive(&self) -> PrimitiveId {
         self.primitive
     }
@@ -116,6 +123,25 @@ impl Sensor for IrradianceMeter {
                 ),
             })
         }
+    }
+
+    /// `(1/|A|) ∫_A E(x) dA(x)` with the scene's closed-form irradiance `E`, by
+    /// quadrature over [`Region::quadrature_point`]. Refused where the meter faces the
+    /// back of its primitive (the scene's `E` is over the primitive's front side).
+    fn closed_form(&self, analytic: &dyn AnalyticScene) -> Result<Vec<f64>, ClosedFormError> {
+        let scene = analytic.scene();
+        self.validate(scene)?;
+        integrate_measurements(analytic, 1, |_, u| {
+            let (p, weight) = self.region.quadrature_point(u);
+            let x = scene.surface_point(self.primitive, p);
+            if self.region.normal_at(p).dot(x.normal) < 0.0 {
+                return Err(Missing::FacesBack(self.primitive.0));
+            }
+            analytic
+                .irradiance(&x)
+                .map(|e| weight * e)
+                .ok_or(Missing::Unknown)
+        })
     }
 
     fn name(&self) -> String {

@@ -8,20 +8,27 @@
 //! - a connection from a scene point to the sensor ("direct importance"), for particle
 //!   tracing with next-event estimation.
 //!
+//! Each shipped sensor also gives the closed form of its measurements in an
+//! [`AnalyticScene`] ([`Sensor::closed_form`]: the scene's closed form averaged over each
+//! pixel's patch or meter's region by quadrature), the expected values a gate tests
+//! against.
+//!
 //! A new sensor implements [`Sensor`]. Depends on [`crate::scene`] and [`crate::space`].
 
+pub mod closed_form;
 mod error;
 mod irradiance_meter;
 mod pinhole;
 mod radiance_meter;
 mod region;
 
-pub use error::SensorError;
+pub use error::{ClosedFormError, SensorError};
 pub use irradiance_meter::IrradianceMeter;
 pub use pinhole::PinholeCamera;
 pub use radiance_meter::RadianceMeter;
 pub use region::{DiskRegion, PrimitiveRegion, RectangleRegion, Region};
 
+use crate::scene::named::AnalyticScene;
 use crate::scene::{Scene, SurfacePoint};
 use crate::space::Ray;
 use glam::{DVec2, DVec3};
@@ -135,6 +142,18 @@ pub trait Sensor: Send + Sync + Debug {
     /// Checks that the sensor fits the scene (e.g. that a meter lies on a primitive).
     fn validate(&self, _scene: &Scene) -> Result<(), SensorError> {
         Ok(())
+    }
+
+    /// The expected value of every measurement (one per measurement) in the closed form
+    /// of `analytic`: `I_j = ⟨We_j, Li⟩` with `Li` (or the irradiance `E`) from the
+    /// scene's closed form, averaged over the measurement's domain by Gauss–Legendre
+    /// quadrature refined to 1e-10 ([`closed_form`]). Refused, naming the measurement,
+    /// where the scene does not know the quantity or it is not smooth enough over the
+    /// domain (a silhouette across a pixel). The default knows no closed form.
+    fn closed_form(&self, _analytic: &dyn AnalyticScene) -> Result<Vec<f64>, ClosedFormError> {
+        Err(ClosedFormError::Unsupported {
+            sensor: self.name(),
+        })
     }
 }
 

@@ -7,9 +7,18 @@
 //! axis), `We_j(o, ω) = 1/(A_j cos⁴θ)` per unit projected solid angle on pixel `j`'s
 //! cone of directions (and a delta in position): `∫ We_j dσ⊥ = 1`, so a uniform
 //! radiance `L` reads `L` in every pixel.
+//!
+//! Conventions: `right = forward × up` (normalised) and the image's up axis
+//! `right × forward` (the given `up` only fixes the roll); the image plane point
+//! `(x, y)` at unit distance is the direction `forward + x right + y up`, with
+//! `|x| ≤ tan(fov/2)` across the width and `|y| ≤ tan(fov/2) height/width`. Pixels are
+//! square; columns run left to right (`+x`), rows top to bottom (`−y`), and pixel
+//! `j = row · width + col`.
 
-use super::error::{finite_point, positive, unit_vector, SensorError};
+use super::closed_form::{incident_radiance, integrate_measurements, Missing};
+use super::error::{finite_point, positive, unit_vector, ClosedFormError, SensorError};
 use super::{Connection, Sensor, SensorDeltas, SensorRay};
+use crate::scene::named::AnalyticScene;
 use crate::space::Ray;
 use glam::{DVec2, DVec3};
 use std::f64::consts::PI;
@@ -20,6 +29,7 @@ pub struct PinholeCamera {
     forward: DVec3,
     right: DVec3,
     up: DVec3,
+    fov: f64,
     width: usize,
     height: usize,
     /// Half-extent of the image plane at unit distance: `tan(fov/2)` and its height.
@@ -78,6 +88,7 @@ impl PinholeCamera {
             forward,
             right,
             up: right.cross(forward),
+            fov,
             width,
             height,
             half_width,
@@ -86,11 +97,75 @@ impl PinholeCamera {
         })
     }
 
+    /// `(width, height)` in pixels.
     pub fn resolution(&self) -> (usize, usize) {
         (self.width, self.height)
     }
+    pub fn width(&self) -> usize {
+        self.width
+    }
+    pub fn height(&self) -> usize {
+        self.height
+    }
+    /// The pinhole `o`.
     pub fn position(&self) -> DVec3 {
         self.position
+    }
+    /// The optical axis, unit.
+    pub fn forward(&self) -> DVec3 {
+        self.forward
+    }
+    /// The image's right axis `forward × up`, unit.
+    pub fn right(&self) -> DVec3 {
+        self.right
+    }
+    /// The image's up axis `right × forward`, unit (the given `up` made orthogonal to
+    /// `forward`).
+    pub fn up(&self) -> DVec3 {
+        self.up
+    }
+    /// The horizontal field of view, in radians, as given.
+    pub fn fov(&self) -> f64 {
+        self.fov
+    }
+    /// Half the image plane's extent at unit distance: `(tan(fov/2), tan(fov/2) h/w)`.
+    pub fn half_extent(&self) -> DVec2 {
+        DVec2::new(self.half_width, self.half_height)
+    }
+    /// Pixel `j`'s patch of the image plane at unit distance, as its corners
+    /// `(x₀, y₀)` and `(x₁, y₁)` in the `(right, up)` coordinates (`x₀ < x₁`,
+    /// `y₀ < y₁`); `None` for `j ≥ width · height`.
+    pub fn pixel_patch(&self, j: usize) -> Option<(DVec2, DVec2)> {
+        let (col, row) = (j % self.width, j / self.width);
+        if row >= self.height {
+            return None;
+        }
+        let p = DVec2::new(
+            2.0 * self.half_width / self.width as f64,
+            2.0 * self.half_height / self.height as f64,
+        );
+        let x0 = -self.half_width + col as f64 * p.x;
+        let y1 = self.half_height - row as f64 * p.y;
+        Some((DVec2::new(x0, y1 - p.y), DVec2::new(x0 + p.x, y1)))
+    }
+    /// The unit direction from the pinhole through the point `u ∈ [0, 1)²` of pixel
+    /// `j`'s patch (`u.x` rightwards from its left edge, `u.y` downwards from its top
+    /// edge), the map [`Sensor::sample_ray`] draws with; `None` for `j ≥ width · height`.
+    pub fn pixel_direction(&self, j: usize, u: DVec2) -> Option<DVec3> {
+        self.image_direction(j, u).map(DVec3::normalize)
+    }
+
+    /// `forward + x right + y up` for the point `u` of pixel `j`'s patch (not unit).
+    fn image_direction(&self, j: usize, u: DVec2) -> Option<DVec3> {
+        let (col, row) = (j % self.width, j / self.width);
+        if row >= self.height {
+            return None;
+        }
+        let px = 2.0 * self.half_width / self.width as f64;
+        let py = 2.0 * self.half_height / self.height as f64;
+        let x = -self.half_width + (col as f64 + u.x) * px;
+        let y = self.half_height - (row as f64 + u.y) * py;
+        Some(self.forward + x * self.right + y * self.up)
     }
     /// `A_j`, the area of one pixel's patch of the image plane at unit distance.
     pub fn pixel_area(&self) -> f64 {
@@ -142,20 +217,25 @@ impl Sensor for PinholeCamera {
         u_position: DVec2,
         _u_direction: DVec2,
     ) -> Option<SensorRay> {
-        let (col, row) = (measurement % self.width, measurement / self.width);
-        if row >= self.height {
-            return None;
-        }
-        let px = 2.0 * self.half_width / self.width as f64;
-        let py = 2.0 * self.half_height / self.height as f64;
-        let x = -self.half_width + (col as f64 + u_position.x) * px;
-        let y = self.half_height - (row as f64 + u_position.y) * py;
-        let d = self.forward + x * self.right + y * self.up;
+        let d = self.image_direction(measurement, u_position)?;
         Some(SensorRay {
             ray: Ray::new(self.position, d),
             weight: 1.0,
             measurement,
             start: None,
+        })
+    }
+
+    /// Pixel `j`'s mean of `Li(o, ω(p))` over its patch, by quadrature over the map of
+    /// [`Sensor::sample_ray`] (uniform on the patch, weight 1).
+    fn closed_form(&self, analytic: &dyn AnalyticScene) -> Result<Vec<f64>, ClosedFormError> {
+        integrate_measurements(analytic, self.measurements(), |j, u| {
+            match self.sample_ray(j, u, DVec2::splat(0.5)) {
+                Some(r) => incident_radiance(analytic, &r.ray)
+                    .map(|l| r.weight * l)
+                    .ok_or(Missing::Unknown),
+                None => Ok(0.0),
+            }
         })
     }
 

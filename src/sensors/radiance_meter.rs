@@ -3,8 +3,10 @@
 //! `We = δ(x − p) δ(ω − ω_m)`: a delta in position and direction, so only paths traced
 //! from it can see it (operator-formulation note, "which to use depends on Le and We").
 
-use super::error::{finite_point, unit_vector, SensorError};
+use super::closed_form::incident_radiance;
+use super::error::{finite_point, unit_vector, ClosedFormError, SensorError};
 use super::{Connection, Sensor, SensorDeltas, SensorRay};
+use crate::scene::named::AnalyticScene;
 use crate::scene::{PrimitiveId, Scene, SurfacePoint};
 use crate::space::Ray;
 use glam::{DVec2, DVec3};
@@ -49,11 +51,17 @@ impl RadianceMeter {
         Ok(m)
     }
 
+    /// `p`: where it measures (on its surface, for [`RadianceMeter::on_surface`]).
     pub fn position(&self) -> DVec3 {
         self.position
     }
+    /// `ω`, unit: the direction it looks in, towards where the light comes from.
     pub fn direction(&self) -> DVec3 {
         self.direction
+    }
+    /// The surface point it sits on, for a meter made by [`RadianceMeter::on_surface`].
+    pub fn surface(&self) -> Option<SurfacePoint> {
+        self.on
     }
 }
 
@@ -89,6 +97,15 @@ impl Sensor for RadianceMeter {
             weight: 1.0,
             measurement: 0,
             start: None,
+        })
+    }
+    /// `Li(p, ω)` along its one ray (both deltas: no quadrature).
+    fn closed_form(&self, analytic: &dyn AnalyticScene) -> Result<Vec<f64>, ClosedFormError> {
+        let start = self.sample_ray(0, DVec2::splat(0.5), DVec2::splat(0.5));
+        let value = start.map_or(Some(0.0), |r| incident_radiance(analytic, &r.ray));
+        value.map(|v| vec![v]).ok_or(ClosedFormError::Unknown {
+            scene: analytic.name(),
+            measurement: 0,
         })
     }
     /// No connection can reach a delta in direction.

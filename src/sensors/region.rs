@@ -21,6 +21,14 @@ pub trait Region: Send + Sync + Debug {
     /// Points that must lie on the surface the region is placed on (centre and rim).
     fn outline(&self) -> Vec<DVec3>;
     fn name(&self) -> String;
+
+    /// A smooth map `u ↦ (p(u), w(u))` from `[0, 1)²` onto the region, for quadrature of
+    /// closed forms over it: `(1/|A|) ∫_A g dA = ∫_{[0,1)²} w(u) g(p(u)) du` (`w` is the
+    /// map's area element over `|A|`). The default is [`Region::sample`] with `w = 1`,
+    /// right for a sampler uniform by area that is smooth in `u`.
+    fn quadrature_point(&self, u: DVec2) -> (DVec3, f64) {
+        (self.sample(u), 1.0)
+    }
 }
 
 /// A disk of radius `r` about `center` with front normal `normal`.
@@ -38,6 +46,16 @@ impl DiskRegion {
                 radius: positive("meter radius", radius)?,
             },
         })
+    }
+    pub fn center(&self) -> DVec3 {
+        self.warp.center
+    }
+    /// The front side's unit normal.
+    pub fn normal(&self) -> DVec3 {
+        self.warp.normal
+    }
+    pub fn radius(&self) -> f64 {
+        self.warp.radius
     }
 }
 
@@ -62,6 +80,15 @@ impl Region for DiskRegion {
     }
     fn name(&self) -> String {
         format!("disk of radius {}", self.warp.radius)
+    }
+    /// Polar coordinates `p = c + R s (cos φ t₁ + sin φ t₂)`, `s = u₁`, `φ = 2π u₂`, with
+    /// `w = 2s` (the area element `R² s ds dφ` over `πR²`): smooth in `u`, unlike the
+    /// area-uniform `s = √u₁`.
+    fn quadrature_point(&self, u: DVec2) -> (DVec3, f64) {
+        let f = crate::space::Frame::from_normal(self.warp.normal);
+        let (c, r) = (self.warp.center, self.warp.radius);
+        let (s, phi) = (u.x, 2.0 * std::f64::consts::PI * u.y);
+        (c + r * s * (phi.cos() * f.s + phi.sin() * f.t), 2.0 * s)
     }
 }
 
@@ -98,6 +125,21 @@ impl RectangleRegion {
             DVec3::new(0.0, 2.0 * s, 0.0),
         )
     }
+    pub fn corner(&self) -> DVec3 {
+        self.warp.corner
+    }
+    /// The edge `e₁` (`a` runs along it).
+    pub fn e1(&self) -> DVec3 {
+        self.warp.edge_u
+    }
+    /// The edge `e₂` (`b` runs along it).
+    pub fn e2(&self) -> DVec3 {
+        self.warp.edge_v
+    }
+    /// The front side's unit normal `e₁ × e₂ / |e₁ × e₂|`.
+    pub fn normal(&self) -> DVec3 {
+        self.normal
+    }
 }
 
 impl Region for RectangleRegion {
@@ -120,6 +162,11 @@ impl Region for RectangleRegion {
     fn name(&self) -> String {
         format!("rectangle of area {}", self.area())
     }
+    /// `p = corner + u₁ e₁ + u₂ e₂`, `w = 1`.
+    fn quadrature_point(&self, u: DVec2) -> (DVec3, f64) {
+        let (c, a, b) = (self.warp.corner, self.warp.edge_u, self.warp.edge_v);
+        (c + u.x * a + u.y * b, 1.0)
+    }
 }
 
 /// The whole surface of one primitive, front side along its normal (e.g. the inside of
@@ -132,6 +179,9 @@ pub struct PrimitiveRegion {
 impl PrimitiveRegion {
     pub fn new(shape: Arc<dyn Shape>) -> Self {
         Self { shape }
+    }
+    pub fn shape(&self) -> &Arc<dyn Shape> {
+        &self.shape
     }
 }
 

@@ -7,13 +7,11 @@
 //! file, the line and the field.
 
 mod batches;
-mod custom;
 mod error;
 mod estimators;
 mod external;
 mod locate;
 mod outcome;
-mod quadrature;
 mod registry;
 mod resolve;
 mod run;
@@ -24,7 +22,6 @@ mod shard;
 mod spec;
 
 pub use batches::{BatchRecord, BatchTally, JobPlan};
-pub use custom::{CustomScene, LightSpec, MaterialSpec, PrimitiveSpec, ShapeSpec};
 pub use error::{FieldError, SuiteError};
 pub use estimators::{EstimatorEntry, EstimatorName, ESTIMATORS};
 pub use external::{check_external, read_values, ExternalError, ExternalValues};
@@ -35,9 +32,10 @@ pub use run::{
     planned_samples, run_shard, run_suite, Observer, Quiet, RunOptions, SuiteRun, SuiteRunError,
 };
 pub use scenes::{
-    BuiltScene, FurnaceBoxSpec, FurnaceSphereSpec, PartlyEmittingSphereSpec, PlaneUnderBeamSpec,
-    PlaneUnderDiskSpec, PlaneUnderPointLightSpec, PlaneUnderRectangleSpec, SceneRecipe, SceneSpec,
-    SplitSphereSpec, ZoneSpec,
+    BuiltScene, CustomScene, FurnaceBoxSpec, FurnaceSphereSpec, LightSpec, MaterialSpec,
+    PartlyEmittingSphereSpec, PlaneUnderBeamSpec, PlaneUnderDiskSpec, PlaneUnderPointLightSpec,
+    PlaneUnderRectangleSpec, PrimitiveSpec, SceneRecipe, SceneSpec, ShapeSpec, SplitSphereSpec,
+    ZoneSpec,
 };
 pub use schedule::Stopped;
 pub use sensors::{

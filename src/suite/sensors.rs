@@ -1,58 +1,29 @@
-//! The sensors a suite can place: their parameters, how they are built, and the closed
-//! form of their measurements in an analytic scene (the scene's radiance or irradiance
-//! averaged over the sensor by quadrature, see [`super::quadrature`]).
+//! The sensors a suite can place: their parameters and how they are built. The closed
+//! form of their measurements in an analytic scene is the sensor's own
+//! ([`crate::sensors::Sensor::closed_form`]).
 
 use super::error::{check, FieldError};
 use super::locate::JsonPath;
-use super::quadrature::{integrate_unit_square, NotConverged};
 use super::registry::registry;
 use crate::scene::named::AnalyticScene;
 use crate::scene::{PrimitiveId, Scene};
 use crate::sensors::{
     DiskRegion, IrradianceMeter, PinholeCamera, RadianceMeter, RectangleRegion, Sensor, SensorError,
 };
-use crate::space::Frame;
-use glam::{DVec2, DVec3};
+use glam::DVec3;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
-use std::f64::consts::PI;
 
-/// Measurement `j`'s closed-form integrand at `u ∈ [0, 1)²` (`None` where the scene does
-/// not know the quantity).
-type Integrand = dyn Fn(&dyn AnalyticScene, usize, DVec2) -> Option<f64> + Send + Sync;
-
-/// A built sensor and, for the closed form, how to integrate over it.
+/// A built sensor.
 pub struct BuiltSensor {
     pub sensor: Box<dyn Sensor>,
-    /// `I_j = ∫_{[0,1)²} f_j(u) du` for each measurement `j`, given the scene's closed form.
-    integrand: Box<Integrand>,
 }
 
 impl BuiltSensor {
-    /// The closed form of every measurement, or why it is not known.
+    /// The closed form of every measurement, or why it is not known
+    /// ([`Sensor::closed_form`]).
     pub fn closed_form(&self, analytic: &dyn AnalyticScene) -> Result<Vec<f64>, String> {
-        (0..self.sensor.measurements())
-            .map(|j| {
-                let mut missing = false;
-                let value = integrate_unit_square(|u| {
-                    (self.integrand)(analytic, j, u).unwrap_or_else(|| {
-                        missing = true;
-                        0.0
-                    })
-                });
-                if missing {
-                    return Err(format!(
-                        "{} does not know this sensor's quantity in closed form",
-                        analytic.name()
-                    ));
-                }
-                value.map_err(|NotConverged { coarse, fine }| {
-                    format!(
-                        "measurement {j}: the closed form averaged over the sensor did not converge under quadrature ({coarse} against {fine}); give the expected value instead"
-                    )
-                })
-            })
-            .collect()
+        self.sensor.closed_form(analytic).map_err(|e| e.to_string())
     }
 }
 
@@ -78,14 +49,6 @@ registry! {
 
 fn v3(a: [f64; 3]) -> DVec3 {
     DVec3::from_array(a)
-}
-
-/// `Li(p, ω) = L(x_M(p, ω), −ω)`, 0 where the ray leaves the scene.
-fn incident_radiance(analytic: &dyn AnalyticScene, ray: &crate::space::Ray) -> Option<f64> {
-    match analytic.scene().intersect(ray, f64::INFINITY) {
-        Some(hit) => analytic.radiance(&hit.surface, -ray.direction),
-        None => Some(0.0),
-    }
 }
 
 /// A radiance meter.
@@ -126,14 +89,8 @@ impl SensorRecipe for RadianceMeterSpec {
             Some(i) => RadianceMeter::on_surface(scene, PrimitiveId(i), p, d)?,
             None => RadianceMeter::new(p, d)?,
         };
-        let ray = meter
-            .sample_ray(0, DVec2::splat(0.5), DVec2::splat(0.5))
-            .map(|r| r.ray);
         Ok(BuiltSensor {
             sensor: Box::new(meter),
-            integrand: Box::new(move |a, _, _| {
-                ray.as_ref().map_or(Some(0.0), |r| incident_radiance(a, r))
-            }),
         })
     }
 }
@@ -202,48 +159,25 @@ impl SensorRecipe for IrradianceMeterSpec {
     }
     fn build(&self, scene: &Scene) -> Result<BuiltSensor, SensorError> {
         let id = PrimitiveId(self.primitive);
-        // Each region also gets a smooth map from [0, 1)² onto it, uniform by area, for
-        // the quadrature of the closed form.
-        let (meter, point): (IrradianceMeter, Box<dyn Fn(DVec2) -> DVec3 + Send + Sync>) =
-            match &self.region {
-                RegionSpec::Disk {
-                    center,
-                    normal,
-                    radius,
-                } => {
-                    let (c, n, r) = (v3(*center), v3(*normal), *radius);
-                    let meter = IrradianceMeter::new(scene, id, DiskRegion::new(c, n, r)?)?;
-                    let f = Frame::from_normal(n.normalize());
-                    // Polar coordinates with r = R √u₁ are uniform by area; the square
-                    // root is smoothed by integrating in s = √u₁ (see `disk_integrand`).
-                    (
-                        meter,
-                        Box::new(move |u: DVec2| {
-                            let (s, phi) = (u.x, 2.0 * PI * u.y);
-                            c + r * s * (phi.cos() * f.s + phi.sin() * f.t)
-                        }),
-                    )
-                }
-                RegionSpec::Rectangle { corner, e1, e2 } => {
-                    let (c, a, b) = (v3(*corner), v3(*e1), v3(*e2));
-                    let meter = IrradianceMeter::new(scene, id, RectangleRegion::new(c, a, b)?)?;
-                    (meter, Box::new(move |u: DVec2| c + u.x * a + u.y * b))
-                }
-                RegionSpec::Whole => {
-                    let meter = IrradianceMeter::whole(scene, id)?;
-                    let shape = scene.primitive(id).shape.clone();
-                    (meter, Box::new(move |u: DVec2| shape.sample_area(u).point))
-                }
-            };
-        let disk = matches!(self.region, RegionSpec::Disk { .. });
+        let meter = match &self.region {
+            RegionSpec::Disk {
+                center,
+                normal,
+                radius,
+            } => IrradianceMeter::new(
+                scene,
+                id,
+                DiskRegion::new(v3(*center), v3(*normal), *radius)?,
+            )?,
+            RegionSpec::Rectangle { corner, e1, e2 } => IrradianceMeter::new(
+                scene,
+                id,
+                RectangleRegion::new(v3(*corner), v3(*e1), v3(*e2))?,
+            )?,
+            RegionSpec::Whole => IrradianceMeter::whole(scene, id)?,
+        };
         Ok(BuiltSensor {
             sensor: Box::new(meter),
-            integrand: Box::new(move |a, _, u| {
-                let x = a.scene().surface_point(id, point(u));
-                // On the disk, du₁ = 2s ds: the Jacobian of s = √u₁.
-                let weight = if disk { 2.0 * u.x } else { 1.0 };
-                a.irradiance(&x).map(|e| weight * e)
-            }),
         })
     }
 }
@@ -314,13 +248,6 @@ impl SensorRecipe for PinholeSpec {
         )?;
         Ok(BuiltSensor {
             sensor: Box::new(cam),
-            integrand: Box::new(move |a, j, u| {
-                // The camera's own map from u to its pixel: uniform on the patch, weight 1.
-                match cam.sample_ray(j, u, DVec2::splat(0.5)) {
-                    Some(r) => incident_radiance(a, &r.ray).map(|l| r.weight * l),
-                    None => Some(0.0),
-                }
-            }),
         })
     }
 }

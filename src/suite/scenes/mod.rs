@@ -1,8 +1,9 @@
 //! The scenes a suite can name: each named analytic scene with its parameters (defaults
-//! in `Default`), or a scene built from a list of primitives ([`super::custom`]).
+//! in `Default`), or a scene built from a list of primitives ([`primitives`]).
 
 mod enclosures;
 mod planes;
+mod primitives;
 
 pub use enclosures::{
     FurnaceBoxSpec, FurnaceSphereSpec, PartlyEmittingSphereSpec, SplitSphereSpec, ZoneSpec,
@@ -10,8 +11,8 @@ pub use enclosures::{
 pub use planes::{
     PlaneUnderBeamSpec, PlaneUnderDiskSpec, PlaneUnderPointLightSpec, PlaneUnderRectangleSpec,
 };
+pub use primitives::{CustomScene, LightSpec, MaterialSpec, PrimitiveSpec, ShapeSpec};
 
-use super::custom::CustomScene;
 use super::error::FieldError;
 use super::locate::JsonPath;
 use super::registry::registry;

@@ -1,14 +1,14 @@
 //! A scene from a list of primitives, materials and emitters. It has no closed form: a
 //! case on it gives its expected values (with their source).
 
-use super::error::{check, FieldError};
-use super::locate::JsonPath;
-use super::scenes::{BuiltScene, SceneRecipe};
-use super::sensors::{RadianceMeterSpec, SensorSpec};
+use super::{BuiltScene, SceneRecipe};
 use crate::scene::bsdf::{Black, Bsdf, Lambertian, OutgoingLobe, ShadingNormalLambertian};
 use crate::scene::emitter::{CollimatedBeam, DiffuseEmission, Emission, PointLight};
 use crate::scene::shape::{Disk, Orientation, Parallelogram, Shape, Sphere, Triangle};
 use crate::scene::{Primitive, SceneBuilder, SceneError};
+use crate::suite::error::{check, FieldError};
+use crate::suite::locate::JsonPath;
+use crate::suite::sensors::{RadianceMeterSpec, SensorSpec};
 use glam::DVec3;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
