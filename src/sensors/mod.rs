@@ -159,3 +159,6 @@ pub trait Sensor: Send + Sync + Debug {
 
 #[cfg(test)]
 mod tests;
+
+#[cfg(test)]
+mod closed_form_tests;
