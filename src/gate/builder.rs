@@ -2,6 +2,7 @@
 //!
 //! ```text
 //! Gate::new(scene, &sensor).expect([closed_form]).bias(0.005).check(&estimator)?
+//! Gate::new(analytic.scene(), &camera).closed_form(&analytic)?.check(&estimator)?
 //! ```
 //! plans the budget from a pilot ([`plan_for_bias`]) so that a relative bias of `bias`
 //! is rejected with probability `power`, then runs [`check_estimator`] on it.
@@ -12,8 +13,9 @@ use super::{
 };
 use crate::estimators::Estimator;
 use crate::runner::Plan;
+use crate::scene::named::AnalyticScene;
 use crate::scene::Scene;
-use crate::sensors::Sensor;
+use crate::sensors::{ClosedFormError, Sensor};
 
 /// A gate under construction; see the module docs. Defaults: relative bias 0.005,
 /// family-wise α = 1e-4, power 0.9, seed 1, pilot of 20 000 samples, at most 10⁷ samples.
@@ -50,6 +52,14 @@ impl<'a> Gate<'a> {
     pub fn expect(mut self, values: impl Into<Vec<f64>>) -> Self {
         self.expected = values.into();
         self
+    }
+    /// The expected values from `analytic`'s closed form over the sensor, one per
+    /// measurement ([`Sensor::closed_form`]: each pixel's or meter's average by
+    /// quadrature); `analytic` is the scene the gate samples. An error names the
+    /// measurement whose closed form is not known (give it with [`Gate::expect`]).
+    pub fn closed_form(self, analytic: &dyn AnalyticScene) -> Result<Self, ClosedFormError> {
+        let values = self.sensor.closed_form(analytic)?;
+        Ok(self.expect(values))
     }
     /// The relative bias the budget must catch.
     pub fn bias(mut self, relative: f64) -> Self {

@@ -13,7 +13,7 @@ fn the_family_fits_its_bound() {
     let walks = walk_gates().len();
     let identity = identity_cases().len();
     let calibration = 1;
-    let external = 2;
+    let external = 3; // external.rs 2, closed_form.rs 1
     let total = matrix + walks + identity + calibration + external;
     println!(
         "FAMILY | {total} tests of correct estimators (matrix {matrix}, walks {walks}, identity {identity}, calibration {calibration}, external {external}) ≤ {GATE_BOUND}: α = {:.3e} each, family-wise ≤ {FAMILY_ALPHA}",

@@ -4,6 +4,7 @@ mod budget;
 mod calibration;
 mod cases;
 mod closed;
+mod closed_form;
 mod external;
 mod family;
 mod identity;
