@@ -13,6 +13,7 @@ use crate::scene::named::AnalyticScene;
 use crate::scene::quadrature::{integrate_unit_square, NotConverged};
 use crate::space::Ray;
 use glam::DVec2;
+use rayon::prelude::*;
 
 /// `Li(p, ω) = L(x_M(p, ω), −ω)` from the scene's closed form, 0 where the ray leaves the
 /// scene; `None` where the scene does not know `L` at the point hit.
@@ -33,41 +34,43 @@ pub enum Missing {
 }
 
 /// `I_j = ∫_{[0,1)²} f(j, u) du` for each of `measurements` measurements, by
-/// [`integrate_unit_square`]. An error names the measurement: where `f` has no value at
-/// some node ([`Missing`]), or where the quadrature does not converge.
+/// [`integrate_unit_square`], the measurements in parallel (each value does not depend
+/// on the thread count). An error names the first measurement refused: where `f` has no
+/// value at some node ([`Missing`]), or where the quadrature does not converge.
 pub fn integrate_measurements(
     analytic: &dyn AnalyticScene,
     measurements: usize,
-    f: impl Fn(usize, DVec2) -> Result<f64, Missing>,
+    f: impl Fn(usize, DVec2) -> Result<f64, Missing> + Sync,
 ) -> Result<Vec<f64>, ClosedFormError> {
-    (0..measurements)
-        .map(|j| {
-            let mut missing = None;
-            let value = integrate_unit_square(|u| {
-                f(j, u).unwrap_or_else(|m| {
-                    missing.get_or_insert(m);
-                    0.0
-                })
-            });
-            match missing {
-                Some(Missing::Unknown) => Err(ClosedFormError::Unknown {
-                    scene: analytic.name(),
-                    measurement: j,
-                }),
-                Some(Missing::FacesBack(primitive)) => Err(ClosedFormError::FacesBack {
-                    measurement: j,
-                    primitive,
-                }),
-                None => {
-                    value.map_err(
-                        |NotConverged { coarse, fine }| ClosedFormError::NotConverged {
+    let each: Vec<Result<f64, ClosedFormError>> =
+        (0..measurements)
+            .into_par_iter()
+            .map(|j| {
+                let mut missing = None;
+                let value = integrate_unit_square(|u| {
+                    f(j, u).unwrap_or_else(|m| {
+                        missing.get_or_insert(m);
+                        0.0
+                    })
+                });
+                match missing {
+                    Some(Missing::Unknown) => Err(ClosedFormError::Unknown {
+                        scene: analytic.name(),
+                        measurement: j,
+                    }),
+                    Some(Missing::FacesBack(primitive)) => Err(ClosedFormError::FacesBack {
+                        measurement: j,
+                        primitive,
+                    }),
+                    None => value.map_err(|NotConverged { coarse, fine }| {
+                        ClosedFormError::NotConverged {
                             measurement: j,
                             coarse,
                             fine,
-                        },
-                    )
+                        }
+                    }),
                 }
-            }
-        })
-        .collect()
+            })
+            .collect();
+    each.into_iter().collect()
 }
