@@ -149,7 +149,8 @@ pub trait Sensor: Send + Sync + Debug {
     /// scene's closed form, averaged over the measurement's domain by Gauss–Legendre
     /// quadrature refined to 1e-10 ([`closed_form`]). Refused, naming the measurement,
     /// where the scene does not know the quantity or it is not smooth enough over the
-    /// domain (a silhouette across a pixel). The default knows no closed form.
+    /// domain (a silhouette across a pixel). The default knows no closed form; a sensor
+    /// of one's own can give one with [`closed_form::integrate_measurements`].
     fn closed_form(&self, _analytic: &dyn AnalyticScene) -> Result<Vec<f64>, ClosedFormError> {
         Err(ClosedFormError::Unsupported {
             sensor: self.name(),
