@@ -4,17 +4,15 @@
 //! merge. Measurement only: [`crate::report`] writes what a run concluded.
 //!
 //! The format and its resolution: `spec`, `locate`, `error`, `registry`, `scenes`,
-//! `sensors`, `estimators`, `custom`, `resolve`; running it: `run`, `shard`.
+//! `sensors`, `estimators`, `resolve`; running it: `run`, `shard`.
 //!
 //! A malformed suite is refused whole, before any sampling starts; the error names the
 //! file, the line and the field.
 
-mod custom;
 mod error;
 mod estimators;
 mod external;
 mod locate;
-mod quadrature;
 mod registry;
 mod resolve;
 mod run;
@@ -23,7 +21,6 @@ mod sensors;
 mod shard;
 mod spec;
 
-pub use custom::{CustomScene, LightSpec, MaterialSpec, PrimitiveSpec, ShapeSpec};
 pub use error::{FieldError, SuiteError};
 pub use estimators::{EstimatorEntry, EstimatorName, ESTIMATORS};
 pub use external::{check_external, read_values, ExternalError, ExternalValues};
@@ -34,9 +31,10 @@ pub use run::{
     SuiteRun, SuiteRunError,
 };
 pub use scenes::{
-    BuiltScene, FurnaceBoxSpec, FurnaceSphereSpec, PartlyEmittingSphereSpec, PlaneUnderBeamSpec,
-    PlaneUnderDiskSpec, PlaneUnderPointLightSpec, PlaneUnderRectangleSpec, SceneRecipe, SceneSpec,
-    SplitSphereSpec, ZoneSpec,
+    BuiltScene, CustomScene, FurnaceBoxSpec, FurnaceSphereSpec, LightSpec, MaterialSpec,
+    PartlyEmittingSphereSpec, PlaneUnderBeamSpec, PlaneUnderDiskSpec, PlaneUnderPointLightSpec,
+    PlaneUnderRectangleSpec, PrimitiveSpec, SceneRecipe, SceneSpec, ShapeSpec, SplitSphereSpec,
+    ZoneSpec,
 };
 pub use sensors::{
     BuiltSensor, IrradianceMeterSpec, PinholeSpec, RadianceMeterSpec, RegionSpec, SensorRecipe,
