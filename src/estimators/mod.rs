@@ -43,3 +43,5 @@ mod planted_tests;
 mod sanity_tests;
 #[cfg(test)]
 mod skip_tests;
+#[cfg(test)]
+mod stability_tests;

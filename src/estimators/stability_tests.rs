@@ -1,0 +1,201 @@
+//! Value stability: the estimators' output on fixed streams, pinned bit for bit (as
+//! rand's `value_stability` tests pin its distributions). A change that alters any
+//! estimator's arithmetic or its use of random numbers fails here; if the change is
+//! meant, print the new table with `cargo test --release --lib stability -- --nocapture`
+//! and say in the commit why the numbers moved.
+
+use super::planted::*;
+use super::*;
+use crate::scene::named::{furnace_sphere, AnalyticScene, PlaneUnderDisk};
+use crate::scene::Scene;
+use crate::sensors::{DiskRegion, IrradianceMeter, PinholeCamera, Sensor};
+use glam::DVec3;
+use rand::SeedableRng;
+use rand_pcg::Pcg64;
+
+/// The means and second central moments of every measurement after `n` samples from the
+/// stream seeded with `seed`, as bits, folded into one word (FNV-1a over the bits).
+fn fingerprint(scene: &Scene, sensor: &dyn Sensor, e: &dyn Estimator, n: u64) -> u64 {
+    let mut rng = Pcg64::seed_from_u64(0x5eed);
+    let mut out = Splats::new(sensor.measurements(), e.terms());
+    for _ in 0..n {
+        out.begin();
+        e.sample(scene, sensor, &mut rng, &mut out);
+        out.end();
+    }
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for a in out.finish() {
+        for x in [a.mean(), a.m2()] {
+            h ^= x.to_bits();
+            h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    }
+    h
+}
+
+fn camera(position: DVec3, forward: DVec3) -> PinholeCamera {
+    PinholeCamera::new(position, forward, DVec3::Z, 0.8, 2, 2).unwrap()
+}
+
+fn estimators() -> Vec<(&'static str, Box<dyn Estimator>)> {
+    vec![
+        ("path_uniform", Box::new(PathTracer::uniform())),
+        ("path_bsdf", Box::new(PathTracer::bsdf())),
+        ("path_nee", Box::new(PathTracer::nee())),
+        (
+            "path_nee_solid_angle",
+            Box::new(PathTracer::nee().with_emitter_sampling(BySolidAngle)),
+        ),
+        ("path_mis_balance", Box::new(PathTracer::mis_balance())),
+        ("path_mis_power", Box::new(PathTracer::mis_power())),
+        ("particle_bsdf", Box::new(ParticleTracer::bsdf())),
+        ("particle_connect", Box::new(ParticleTracer::connect())),
+        ("particle_mis_power", Box::new(ParticleTracer::mis_power())),
+        ("missing_cosine", Box::new(MissingCosine::new())),
+        (
+            "missing_cosine_particle",
+            Box::new(MissingCosine::on(ParticleTracer::connect())),
+        ),
+        ("pdf_off_by_factor", Box::new(PdfOffByFactor::new())),
+        (
+            "pdf_off_by_factor_particle",
+            Box::new(PdfOffByFactor::on(ParticleTracer::bsdf()).with_factor(1.5)),
+        ),
+        ("roulette_not_divided", Box::new(RouletteNotDivided::new())),
+        ("mis_not_one", Box::new(MisWeightsNotSummingToOne::new())),
+        (
+            "mis_not_one_particle",
+            Box::new(MisWeightsNotSummingToOne::on(ParticleTracer::mis_balance())),
+        ),
+        ("emission_twice", Box::new(EmissionCountedTwice::new())),
+        (
+            "emission_twice_particle",
+            Box::new(EmissionCountedTwice::on(ParticleTracer::connect())),
+        ),
+        ("forward_bsdf", Box::new(ForwardBsdfInAdjoint::new())),
+        ("depth_off_by_one", Box::new(DepthOffByOne::new())),
+    ]
+}
+
+#[test]
+fn estimates_are_pinned_bit_for_bit() {
+    let furnace = furnace_sphere(1.0, 1.0, 0.6).unwrap();
+    let disk = PlaneUnderDisk::new(0.5, 1.5, 2.0, 0.7, 10.0).unwrap();
+    let meter = IrradianceMeter::new(
+        disk.scene(),
+        PlaneUnderDisk::PLANE,
+        DiskRegion::new(DVec3::new(0.2, 0.0, 0.0), DVec3::Z, 0.5).unwrap(),
+    )
+    .unwrap();
+    let scenes: [(&str, &Scene, &dyn Sensor); 3] = [
+        (
+            "furnace",
+            furnace.scene(),
+            &camera(DVec3::new(0.1, 0.2, -0.3), DVec3::new(0.3, -1.0, 0.2)),
+        ),
+        (
+            "disk",
+            disk.scene(),
+            &camera(DVec3::new(0.3, 0.0, 1.0), DVec3::new(-0.2, 0.1, -1.0)),
+        ),
+        ("disk meter", disk.scene(), &meter),
+    ];
+    let mut table = Vec::new();
+    for (scene_name, scene, cam) in &scenes {
+        for (name, e) in estimators() {
+            table.push((
+                *scene_name,
+                name,
+                fingerprint(scene, *cam, e.as_ref(), 3_000),
+            ));
+        }
+    }
+    for (s, e, h) in &table {
+        println!("        (\"{s}\", \"{e}\", {h:#018x}),");
+    }
+    let mismatched: Vec<String> = table
+        .iter()
+        .zip(PINNED)
+        .filter(|(got, want)| **got != **want)
+        .map(|(got, want)| {
+            format!(
+                "{} / {}: {:#018x}, pinned {:#018x}",
+                got.0, got.1, got.2, want.2
+            )
+        })
+        .collect();
+    assert_eq!(table.len(), PINNED.len(), "the table changed shape");
+    assert!(
+        mismatched.is_empty(),
+        "estimates moved:\n{}",
+        mismatched.join("\n")
+    );
+}
+
+/// Printed by the test above on the code before the planted bugs left the walk.
+const PINNED: &[(&str, &str, u64)] = &[
+    ("furnace", "path_uniform", 0xbd6e1bfb6d09ea3c),
+    ("furnace", "path_bsdf", 0xbd6e1bfb6d09ea3c),
+    ("furnace", "path_nee", 0x75df13fe73692e46),
+    ("furnace", "path_nee_solid_angle", 0x75df13fe73692e46),
+    ("furnace", "path_mis_balance", 0x273b61485c3a9b99),
+    ("furnace", "path_mis_power", 0x006f29902a5d0058),
+    ("furnace", "particle_bsdf", 0xa8c7f832281a39c5),
+    ("furnace", "particle_connect", 0x96d39f74b2aa0f06),
+    ("furnace", "particle_mis_power", 0x96d39f74b2aa0f06),
+    ("furnace", "missing_cosine", 0x121e5c6a3915a06a),
+    ("furnace", "missing_cosine_particle", 0xae4277e29bf944cf),
+    ("furnace", "pdf_off_by_factor", 0x5ad11d25dd510479),
+    ("furnace", "pdf_off_by_factor_particle", 0xa8c7f832281a39c5),
+    ("furnace", "roulette_not_divided", 0x633bc2becbf5e160),
+    ("furnace", "mis_not_one", 0x2146e259a2eea146),
+    ("furnace", "mis_not_one_particle", 0x96d39f74b2aa0f06),
+    ("furnace", "emission_twice", 0x1fec9026ed0da336),
+    ("furnace", "emission_twice_particle", 0x96d39f74b2aa0f06),
+    ("furnace", "forward_bsdf", 0x96d39f74b2aa0f06),
+    ("furnace", "depth_off_by_one", 0x14c303beb6108153),
+    ("disk", "path_uniform", 0xbd10e7a867fcb052),
+    ("disk", "path_bsdf", 0xbd10e7a867fcb052),
+    ("disk", "path_nee", 0x3868456d9fa652ab),
+    ("disk", "path_nee_solid_angle", 0x97568f4fab2888b6),
+    ("disk", "path_mis_balance", 0x3ddd2e3c06d66fde),
+    ("disk", "path_mis_power", 0x07037bdb74063324),
+    ("disk", "particle_bsdf", 0xa8c7f832281a39c5),
+    ("disk", "particle_connect", 0xc1eee748ce980a10),
+    ("disk", "particle_mis_power", 0xc1eee748ce980a10),
+    ("disk", "missing_cosine", 0x9daa9ec239d0c3d4),
+    ("disk", "missing_cosine_particle", 0x18e5b68ceb27fa4c),
+    ("disk", "pdf_off_by_factor", 0x46d0e7a867fcb052),
+    ("disk", "pdf_off_by_factor_particle", 0xa8c7f832281a39c5),
+    ("disk", "roulette_not_divided", 0xbd10e7a867fcb052),
+    ("disk", "mis_not_one", 0x7561cc32d747d444),
+    ("disk", "mis_not_one_particle", 0xc1eee748ce980a10),
+    ("disk", "emission_twice", 0x37b1ba2be4ab43d0),
+    ("disk", "emission_twice_particle", 0xc1eee748ce980a10),
+    ("disk", "forward_bsdf", 0xc1eee748ce980a10),
+    ("disk", "depth_off_by_one", 0xbd10e7a867fcb052),
+    ("disk meter", "path_uniform", 0x9a4e379f1388127b),
+    ("disk meter", "path_bsdf", 0x9a4e379f1388127b),
+    ("disk meter", "path_nee", 0xfc0be6e66604a63e),
+    ("disk meter", "path_nee_solid_angle", 0xf8ce3aaa792c8976),
+    ("disk meter", "path_mis_balance", 0x379e9721e98087dc),
+    ("disk meter", "path_mis_power", 0xa24139ad495cae0a),
+    ("disk meter", "particle_bsdf", 0x24f81c3f4ee6793a),
+    ("disk meter", "particle_connect", 0x3f0017cf9f21849a),
+    ("disk meter", "particle_mis_power", 0x3203dd2e275ddfeb),
+    ("disk meter", "missing_cosine", 0x55fa1e48f25f295c),
+    ("disk meter", "missing_cosine_particle", 0x55c84e09f5d799bd),
+    ("disk meter", "pdf_off_by_factor", 0x9a4e379f1388127b),
+    (
+        "disk meter",
+        "pdf_off_by_factor_particle",
+        0x24f81c3f4ee6793a,
+    ),
+    ("disk meter", "roulette_not_divided", 0x9a4e379f1388127b),
+    ("disk meter", "mis_not_one", 0x5a118458f734bb03),
+    ("disk meter", "mis_not_one_particle", 0x3cbcc949e12c2da2),
+    ("disk meter", "emission_twice", 0xbe36af4cc93d1c98),
+    ("disk meter", "emission_twice_particle", 0xf269d3329fae255c),
+    ("disk meter", "forward_bsdf", 0x3f0017cf9f21849a),
+    ("disk meter", "depth_off_by_one", 0x9a4e379f1388127b),
+];
