@@ -27,8 +27,8 @@
 //!     fn name(&self) -> String {
 //!         "my path tracer".into()
 //!     }
-//!     fn sample_measurement(&self, scene: &Scene, sensor: &dyn Sensor, j: usize,
-//!                           rng: &mut rand_pcg::Pcg64) -> f64 {
+//!     fn sample_measurement<R: Rng + ?Sized>(&self, scene: &Scene, sensor: &dyn Sensor,
+//!                                            j: usize, rng: &mut R) -> f64 {
 //!         let mut u = || DVec2::new(rng.random(), rng.random());
 //!         let Some(start) = sensor.sample_ray(j, u(), u()) else { return 0.0 };
 //!         let (mut ray, mut beta, mut sum) = (start.ray, start.weight, 0.0);

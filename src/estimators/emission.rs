@@ -1,12 +1,20 @@
-//! Starting a particle at a light (operator-formulation note, "starting from a light"):
-//! a light chosen in proportion to its power `Φ`, then
-//! - on a diffuse area emitter: `x` uniform by area, `ω` cosine-weighted on its front
-//!   side, weight `Le cos θ / (P(light) p_A p_σ) = π Le / (P(light) p_A)`;
+//! Starting a particle at a light, for particle (light) tracers: the emission sampling
+//! that [`super::ParticleTracer`] uses, public for a renderer's own light tracer
+//! (operator-formulation note, "starting from a light"; Veach 1997, §4.A and §10.3).
+//!
+//! A light is chosen in proportion to its power `Φ` (`P(light) = Φ_light / Σ Φ`), then
+//! - on a diffuse area emitter: `x` uniform by area (`p_A = 1/|A|`) and `ω`
+//!   cosine-weighted on its front side (`p_σ(ω) = cos θ / π` in solid angle), so the ray
+//!   `r = (x, ω)` has density `p_μ(r) = P(light) p_A(x) / π` with respect to the
+//!   throughput measure `dμ = cos θ dA dσ`, and weight `Le(r) / p_μ(r) = π Le / (P(light)
+//!   p_A)`;
 //! - on a delta light: its own [`crate::scene::emitter::DeltaLight::sample_emission`],
 //!   weight `Φ-density / p` over `P(light)`.
 //!
-//! Area emitters are taken to emit on the side of their normal (as
-//! [`crate::scene::emitter::DiffuseEmission`] does) and to be uniform in choosing them.
+//! Either way `E[weight · Wi(r)] = ⟨Wi, Le⟩ = I`, and with uniform diffuse emitters every
+//! particle carries the scene's whole power `Σ Φ`. Area emitters are taken to emit on the
+//! side of their normal (as [`crate::scene::emitter::DiffuseEmission`] does) and to be
+//! uniform in choosing them.
 
 use crate::scene::emitter::DeltaKind;
 use crate::scene::{Scene, SurfacePoint};
@@ -15,12 +23,16 @@ use crate::space::{Frame, Ray};
 use glam::{DVec2, DVec3};
 use std::f64::consts::PI;
 
-/// Where a particle started, for connecting that vertex to the sensor.
-#[derive(Clone, Copy, Debug)]
-pub(crate) enum Origin {
-    /// On an area emitter; `scale = 1/(P(light) p_A(x))`.
+/// Where a particle started, for connecting that vertex to the sensor (bounce 0 of a
+/// particle tracer with connections: `scale · Le · |cos θ| · We-connection` for a
+/// surface origin, `scale · I(ω) · We-connection` for a point light).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ParticleOrigin {
+    /// On an area emitter; `scale = 1/(P(light) p_A(x))`, the inverse of the origin's
+    /// density by area (the light's choice included).
     Surface { x: SurfacePoint, scale: f64 },
-    /// At a point light `light`; `scale = 1/P(light)`.
+    /// At the point light of index `light` in [`Scene::delta_lights`];
+    /// `scale = 1/P(light)`.
     Point {
         position: DVec3,
         light: usize,
@@ -30,21 +42,47 @@ pub(crate) enum Origin {
     Beam,
 }
 
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct Particle {
+/// A particle leaving a light: see the [module docs](self) for its density and weight.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Particle {
+    /// The first ray, `r = (x, ω)`: from the light's point along its unit direction.
     pub ray: Ray,
+    /// `Le(r) / p_μ(r)` (area emitters) or `Φ-density / p` (delta lights): the particle's
+    /// starting throughput, in watts.
     pub weight: f64,
-    pub origin: Origin,
-    /// The density of the first direction in solid angle at the origin (0: a delta).
+    pub origin: ParticleOrigin,
+    /// The density of the first direction in solid angle at the origin, `cos θ / π` on an
+    /// area emitter (0: a delta in direction), for MIS of later landings.
     pub direction_pdf: f64,
 }
 
-/// `Σ Φ` over area emitters and delta lights.
-pub(crate) fn total_power(scene: &Scene) -> f64 {
+/// `Σ Φ` over area emitters and delta lights: what [`sample_particle`] chooses lights by.
+pub fn total_power(scene: &Scene) -> f64 {
     scene.area_emitter_power() + scene.delta_light_power()
 }
 
-pub(crate) fn sample_particle(
+/// Draws a particle from the scene's lights with three uniform numbers in `[0, 1)`: one
+/// to choose the light (by power), two pairs for the position and the direction. `None`
+/// when the scene emits nothing or the chosen light cannot be sampled.
+///
+/// The density and weight are in the [module docs](self): `p_μ = P(light) p_A / π` in
+/// the throughput measure for a diffuse area emitter, weight `Le / p_μ`, so the mean of
+/// `weight · Wi(ray)` is the measurement `⟨Wi, Le⟩`.
+///
+/// ```
+/// use furnace::estimators::emission::{sample_particle, ParticleOrigin};
+/// use furnace::scene::named::{AnalyticScene, PlaneUnderDisk};
+/// use glam::DVec2;
+///
+/// let s = PlaneUnderDisk::new(0.5, 1.5, 2.0, 0.7, 10.0).unwrap();
+/// let p = sample_particle(s.scene(), 0.3, DVec2::new(0.1, 0.7), DVec2::new(0.4, 0.2)).unwrap();
+/// // A uniform diffuse disk: every particle carries the light's whole power π Le A.
+/// let phi = std::f64::consts::PI * 2.0 * std::f64::consts::PI * 0.25;
+/// assert!((p.weight - phi).abs() < 1e-12 * phi);
+/// assert!(matches!(p.origin, ParticleOrigin::Surface { .. }));
+/// assert!(p.ray.direction.z < 0.0); // the disk faces down
+/// ```
+pub fn sample_particle(
     scene: &Scene,
     u_select: f64,
     u_position: DVec2,
@@ -68,7 +106,7 @@ pub(crate) fn sample_particle(
         return Some(Particle {
             ray: x.spawn(w),
             weight: PI * scene.le(&x, w) * scale,
-            origin: Origin::Surface { x, scale },
+            origin: ParticleOrigin::Surface { x, scale },
             direction_pdf: cosine_hemisphere_pdf(local.z),
         });
     }
@@ -83,12 +121,12 @@ pub(crate) fn sample_particle(
             let pmf = phi / total;
             let e = l.sample_emission(u_position, u_direction)?;
             let origin = match l.kind() {
-                DeltaKind::Position => Origin::Point {
+                DeltaKind::Position => ParticleOrigin::Point {
                     position: e.origin,
                     light: i,
                     scale: 1.0 / pmf,
                 },
-                DeltaKind::Direction => Origin::Beam,
+                DeltaKind::Direction => ParticleOrigin::Beam,
             };
             return Some(Particle {
                 ray: Ray::new(e.origin, e.direction),

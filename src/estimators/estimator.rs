@@ -2,6 +2,7 @@
 //! sensor) and what draws it (an [`Estimator`] with a generator), as in
 //! `rand::distr::Distribution`.
 
+use super::planted::PlantedBug;
 use super::splats::Splats;
 use crate::scene::Scene;
 use crate::sensors::Sensor;
@@ -66,6 +67,12 @@ pub trait Estimator: Send + Sync {
     fn diagnostics(&self, _scene: &Scene, _sensor: &dyn Sensor) -> Vec<super::Diagnostic> {
         Vec::new()
     }
+
+    /// The bug planted in this estimator on purpose, for the gates to show their power
+    /// ([`super::planted`]); `None` (the default) for an estimator meant to be right.
+    fn planted(&self) -> Option<PlantedBug> {
+        None
+    }
 }
 
 impl<E: Estimator + ?Sized> Estimator for &E {
@@ -84,22 +91,28 @@ impl<E: Estimator + ?Sized> Estimator for &E {
     fn diagnostics(&self, scene: &Scene, sensor: &dyn Sensor) -> Vec<super::Diagnostic> {
         (**self).diagnostics(scene, sensor)
     }
+    fn planted(&self) -> Option<PlantedBug> {
+        (**self).planted()
+    }
 }
 
 /// The convenience for an estimator of one measurement at a time (a renderer's own
 /// integrator, typically): wrap it in [`PerMeasurement`] to get an [`Estimator`].
+///
+/// Like `rand::distr::Distribution`, it takes any generator (`R: Rng + ?Sized`), so it
+/// is not dyn-compatible itself; [`PerMeasurement`] of it is an [`Estimator`], which is.
 pub trait MeasurementEstimator: Send + Sync {
     fn name(&self) -> String;
     fn applies(&self, _scene: &Scene, _sensor: &dyn Sensor) -> Applicability {
         Applicability::Applies
     }
     /// One independent sample of measurement `measurement` (its mean is `I_j`).
-    fn sample_measurement(
+    fn sample_measurement<R: Rng + ?Sized>(
         &self,
         scene: &Scene,
         sensor: &dyn Sensor,
         measurement: usize,
-        rng: &mut Pcg64,
+        rng: &mut R,
     ) -> f64;
 }
 

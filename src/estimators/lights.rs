@@ -11,72 +11,77 @@ use crate::space::measure::area_to_solid_angle;
 use crate::space::sample::Warp;
 use crate::space::Ray;
 use glam::{DVec2, DVec3};
-use std::fmt::Debug;
 
-/// How a point of one emitter is drawn as seen from a point `from`.
-pub trait EmitterSampling: Send + Sync + Debug {
+/// How a point of one emitter is drawn as seen from a point `from`. A closed set,
+/// dispatched by tag (as pbrt-v4's tagged pointers are).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum EmitterSampling {
+    /// Uniform by area (`1/|A|`), converted to solid angle: `p_σ = d² / (|A| |cos θ_y|)`
+    /// (Veach 1997, §4.2.3).
+    #[default]
+    ByArea,
+    /// Uniform in the solid angle of the shape's bounding cone where it has one (a
+    /// sphere seen from outside: exact; a disk: the cone of its bounding sphere), by
+    /// area elsewhere (pbrt-v4, §6.2).
+    BySolidAngle,
+}
+
+impl EmitterSampling {
     /// A point of `shape` and its density in solid angle at `from`; `None` when this `u`
     /// gives no point (e.g. a direction of a bounding cone that misses the shape).
-    fn sample(&self, shape: &dyn Shape, from: DVec3, u: DVec2) -> Option<(ShapePoint, f64)>;
+    pub fn sample(&self, shape: &dyn Shape, from: DVec3, u: DVec2) -> Option<(ShapePoint, f64)> {
+        match self {
+            EmitterSampling::ByArea => by_area_sample(shape, from, u),
+            EmitterSampling::BySolidAngle => match shape.bounding_cone(from) {
+                Some(cone) => {
+                    let s = cone.sample(u)?;
+                    let hit = shape.intersect(
+                        &Ray {
+                            origin: from,
+                            direction: s.value,
+                        },
+                        f64::INFINITY,
+                    )?;
+                    Some((hit.at, s.pdf))
+                }
+                None => by_area_sample(shape, from, u),
+            },
+        }
+    }
+
     /// The density in solid angle at `from` of drawing `point` (with normal `normal`).
-    fn pdf(&self, shape: &dyn Shape, from: DVec3, point: DVec3, normal: DVec3) -> f64;
-    fn name(&self) -> String;
-}
-
-/// Uniform by area (`1/|A|`), converted to solid angle: `p_σ = d² / (|A| |cos θ_y|)`.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct ByArea;
-
-impl EmitterSampling for ByArea {
-    fn sample(&self, shape: &dyn Shape, from: DVec3, u: DVec2) -> Option<(ShapePoint, f64)> {
-        let p = shape.sample_area(u);
-        let pdf = self.pdf(shape, from, p.point, p.normal);
-        (pdf > 0.0 && pdf.is_finite()).then_some((p, pdf))
-    }
-    fn pdf(&self, shape: &dyn Shape, from: DVec3, point: DVec3, normal: DVec3) -> f64 {
-        let d = point - from;
-        let d2 = d.length_squared();
-        if d2 == 0.0 {
-            return 0.0;
+    pub fn pdf(&self, shape: &dyn Shape, from: DVec3, point: DVec3, normal: DVec3) -> f64 {
+        match self {
+            EmitterSampling::ByArea => by_area_pdf(shape, from, point, normal),
+            EmitterSampling::BySolidAngle => match shape.bounding_cone(from) {
+                Some(cone) => cone.pdf(&(point - from).normalize()),
+                None => by_area_pdf(shape, from, point, normal),
+            },
         }
-        area_to_solid_angle(shape.pdf_area(), d2, normal.dot(d) / d2.sqrt())
     }
-    fn name(&self) -> String {
-        "area".into()
+
+    pub fn name(&self) -> String {
+        match self {
+            EmitterSampling::ByArea => "area",
+            EmitterSampling::BySolidAngle => "solid angle",
+        }
+        .into()
     }
 }
 
-/// Uniform in the solid angle of the shape's bounding cone where it has one (a sphere
-/// seen from outside: exact; a disk: the cone of its bounding sphere), by area elsewhere.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct BySolidAngle;
+fn by_area_sample(shape: &dyn Shape, from: DVec3, u: DVec2) -> Option<(ShapePoint, f64)> {
+    let p = shape.sample_area(u);
+    let pdf = by_area_pdf(shape, from, p.point, p.normal);
+    (pdf > 0.0 && pdf.is_finite()).then_some((p, pdf))
+}
 
-impl EmitterSampling for BySolidAngle {
-    fn sample(&self, shape: &dyn Shape, from: DVec3, u: DVec2) -> Option<(ShapePoint, f64)> {
-        match shape.bounding_cone(from) {
-            Some(cone) => {
-                let s = cone.sample(u)?;
-                let hit = shape.intersect(
-                    &Ray {
-                        origin: from,
-                        direction: s.value,
-                    },
-                    f64::INFINITY,
-                )?;
-                Some((hit.at, s.pdf))
-            }
-            None => ByArea.sample(shape, from, u),
-        }
+fn by_area_pdf(shape: &dyn Shape, from: DVec3, point: DVec3, normal: DVec3) -> f64 {
+    let d = point - from;
+    let d2 = d.length_squared();
+    if d2 == 0.0 {
+        return 0.0;
     }
-    fn pdf(&self, shape: &dyn Shape, from: DVec3, point: DVec3, normal: DVec3) -> f64 {
-        match shape.bounding_cone(from) {
-            Some(cone) => cone.pdf(&(point - from).normalize()),
-            None => ByArea.pdf(shape, from, point, normal),
-        }
-    }
-    fn name(&self) -> String {
-        "solid angle".into()
-    }
+    area_to_solid_angle(shape.pdf_area(), d2, normal.dot(d) / d2.sqrt())
 }
 
 /// A point on an area emitter drawn from `from`.
@@ -95,7 +100,7 @@ pub struct LightSample {
 /// Draws an emitter and a point on it as seen from `from`.
 pub fn sample_area_light(
     scene: &Scene,
-    sampling: &dyn EmitterSampling,
+    sampling: EmitterSampling,
     from: DVec3,
     u_select: f64,
     u: DVec2,
@@ -123,7 +128,7 @@ pub fn sample_area_light(
 /// emitter point `at` (0 when `at` is not on a samplable emitter).
 pub fn area_light_pdf(
     scene: &Scene,
-    sampling: &dyn EmitterSampling,
+    sampling: EmitterSampling,
     from: DVec3,
     at: &SurfacePoint,
 ) -> f64 {

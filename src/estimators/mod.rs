@@ -2,13 +2,14 @@
 //! [`Estimator`]: path tracing (uniform, BSDF, next-event estimation, MIS) and adjoint
 //! particle tracing (without and with connections to the sensor, and MIS), with Russian
 //! roulette, a depth-resolved mode, skips of work a scene does not need, and planted
-//! bugs under names that say so ([`planted`]). [`estimate`] runs one over a plan.
+//! bugs as types of their own that say so ([`planted`]). [`estimate`] runs one over a
+//! plan; [`emission`] samples particles from lights for a renderer's own light tracer.
 //!
 //! Depends on [`crate::scene`], [`crate::space`], [`crate::stats`], [`crate::runner`] and
 //! [`crate::sensors`].
 
 mod directions;
-mod emission;
+pub mod emission;
 mod estimate;
 mod estimator;
 pub mod lights;
@@ -18,17 +19,20 @@ mod particle;
 mod path;
 pub mod planted;
 mod roulette;
+mod rules;
 mod splats;
 mod walk;
 
 pub use directions::{BsdfSampling, DirectionSampler, UniformProjected};
+pub use emission::{sample_particle, Particle, ParticleOrigin};
 pub use estimate::{estimate, Diagnostic, Estimate, EstimateError};
 pub use estimator::{path_rng, Applicability, Estimator, MeasurementEstimator, PerMeasurement};
-pub use lights::{ByArea, BySolidAngle, EmitterSampling};
-pub use mis::{Balance, Heuristic, Power};
+pub use lights::EmitterSampling::{self, ByArea, BySolidAngle};
+pub use mis::Heuristic;
 pub use options::Skips;
 pub use particle::ParticleTracer;
 pub use path::PathTracer;
+pub use planted::PlantedBug;
 pub use roulette::{ConstantSurvival, RussianRoulette, SurvivalRule, ThroughputSurvival};
 pub use splats::Splats;
 pub use walk::{NextEvent, Walk};

@@ -9,9 +9,10 @@
 //! sampling: `f_s* |cos θ| G We / p`), and MIS of that connection with particles that
 //! land on the sensor by BSDF sampling (Veach 1997, ch. 9).
 
-use super::emission::{sample_particle, total_power, Origin};
+use super::emission::{sample_particle, total_power, ParticleOrigin};
 use super::estimator::{path_rng, Applicability, Estimator};
-use super::mis::{Balance, Heuristic, Power};
+use super::mis::Heuristic;
+use super::rules::{Exact, Rules};
 use super::splats::Splats;
 use super::walk::{NextEvent, Walk};
 use super::Diagnostic;
@@ -23,7 +24,6 @@ use crate::space::Ray;
 use glam::{DVec2, DVec3};
 use rand::Rng;
 use rand_pcg::Pcg64;
-use std::sync::Arc;
 
 /// A particle tracer; see the module docs.
 #[derive(Clone, Debug)]
@@ -52,11 +52,11 @@ impl ParticleTracer {
     }
     /// Connections and landings combined by the balance heuristic.
     pub fn mis_balance() -> Self {
-        Self::bsdf().with_next_event(NextEvent::Mis(Arc::new(Balance)))
+        Self::bsdf().with_next_event(NextEvent::Mis(Heuristic::Balance))
     }
     /// Connections and landings combined by the power heuristic (β = 2).
     pub fn mis_power() -> Self {
-        Self::bsdf().with_next_event(NextEvent::Mis(Arc::new(Power::default())))
+        Self::bsdf().with_next_event(NextEvent::Mis(Heuristic::POWER))
     }
 
     /// `V` between a surface point and the connection's sensor point. A sensor on a
@@ -73,24 +73,28 @@ impl ParticleTracer {
 
     /// The MIS weight of a connection of density `p_connect` against drawing its
     /// direction with density `p_direction` (both in solid angle).
-    fn connection_weight(&self, p_connect: Option<f64>, p_direction: f64) -> f64 {
+    #[inline]
+    fn connection_weight(
+        &self,
+        rules: &impl Rules,
+        p_connect: Option<f64>,
+        p_direction: f64,
+    ) -> f64 {
         let (NextEvent::Mis(h), Some(p)) = (&self.walk.next_event, p_connect) else {
             return 1.0;
         };
         if self.walk.skips.single_strategy_mis && p_direction == 0.0 {
             return 1.0;
         }
-        if self.walk.defects.mis_mismatch {
-            Power::default().weight(p, p_direction)
-        } else {
-            h.weight(p, p_direction)
-        }
+        rules.next_event_weight(h, p, p_direction)
     }
 
     /// The weight of importance found by landing on the sensor after a direction drawn
     /// with solid-angle density `p_direction` from `from`, where a connection was made.
+    #[inline]
     fn landing_weight(
         &self,
+        rules: &impl Rules,
         sensor: &dyn Sensor,
         from: DVec3,
         at: &SurfacePoint,
@@ -99,20 +103,14 @@ impl ParticleTracer {
         match &self.walk.next_event {
             NextEvent::None => 1.0,
             NextEvent::Always => {
-                if self.walk.defects.emission_twice || sensor.connection_pdf(from, at) == 0.0 {
-                    1.0
-                } else {
-                    0.0
-                }
+                rules.found_after_next_event(sensor.connection_pdf(from, at) != 0.0)
             }
             NextEvent::Mis(h) => {
                 let p_connect = sensor.connection_pdf(from, at);
                 if self.walk.skips.single_strategy_mis && p_connect == 0.0 {
                     1.0
-                } else if self.walk.defects.mis_mismatch {
-                    Balance.weight(p_direction, p_connect)
                 } else {
-                    h.weight(p_direction, p_connect)
+                    rules.found_weight(h, p_direction, p_connect)
                 }
             }
         }
@@ -125,15 +123,16 @@ impl ParticleTracer {
     /// Connects the light vertex of a particle to the sensor (bounce 0).
     fn connect_origin(
         &self,
+        rules: &impl Rules,
         scene: &Scene,
         sensor: &dyn Sensor,
-        origin: &Origin,
+        origin: &ParticleOrigin,
         rng: &mut Pcg64,
         out: &mut Splats,
     ) -> bool {
         let u = DVec2::new(rng.random(), rng.random());
         match *origin {
-            Origin::Surface { x, scale } => {
+            ParticleOrigin::Surface { x, scale } => {
                 let Some(c) = sensor.sample_connection(x.point, u) else {
                     return true;
                 };
@@ -143,16 +142,12 @@ impl ParticleTracer {
                 }
                 let cos = x.normal.dot(c.direction).abs();
                 let p_dir = cos * std::f64::consts::FRAC_1_PI;
-                let w = self.connection_weight(c.pdf, p_dir);
-                let g = if self.walk.defects.missing_cosine {
-                    1.0
-                } else {
-                    cos
-                };
+                let w = self.connection_weight(rules, c.pdf, p_dir);
+                let g = rules.connection_cosine(cos);
                 out.add_bounce(c.measurement, 0, scale * le * g * c.importance * w);
                 true
             }
-            Origin::Point {
+            ParticleOrigin::Point {
                 position,
                 light,
                 scale,
@@ -175,11 +170,11 @@ impl ParticleTracer {
                     .intensity(c.direction)
                     .unwrap_or(0.0);
                 let p_dir = crate::space::sample::uniform_sphere_pdf();
-                let w = self.connection_weight(c.pdf, p_dir);
+                let w = self.connection_weight(rules, c.pdf, p_dir);
                 out.add_bounce(c.measurement, 0, scale * i * c.importance * w);
                 true
             }
-            Origin::Beam => false,
+            ParticleOrigin::Beam => false,
         }
     }
 }
@@ -237,8 +232,25 @@ impl Estimator for ParticleTracer {
     }
 
     fn sample(&self, scene: &Scene, sensor: &dyn Sensor, rng: &mut Pcg64, out: &mut Splats) {
+        self.sample_by(&Exact, scene, sensor, rng, out)
+    }
+
+    fn diagnostics(&self, scene: &Scene, _sensor: &dyn Sensor) -> Vec<Diagnostic> {
+        self.walk.diagnostics(scene)
+    }
+}
+
+impl ParticleTracer {
+    /// [`Estimator::sample`] with the walk's factors taken from `rules`.
+    pub(crate) fn sample_by(
+        &self,
+        rules: &impl Rules,
+        scene: &Scene,
+        sensor: &dyn Sensor,
+        rng: &mut Pcg64,
+        out: &mut Splats,
+    ) {
         let walk = &self.walk;
-        let defects = &walk.defects;
         let mut r = path_rng(rng);
         if total_power(scene) <= 0.0 {
             return;
@@ -250,20 +262,21 @@ impl Estimator for ParticleTracer {
             return;
         };
         let connects = self.connects(sensor);
-        let mut connected = connects && self.connect_origin(scene, sensor, &p.origin, &mut r, out);
+        let mut connected =
+            connects && self.connect_origin(rules, scene, sensor, &p.origin, &mut r, out);
         let beta0 = p.weight;
         let mut beta = beta0;
         let mut ray = p.ray;
         let mut from = ray.origin;
         let mut p_direction = p.direction_pdf;
-        let limit = walk.depth_limit();
+        let limit = walk.depth_limit(rules);
         let mut depth = 0;
         while let Some(hit) = scene.intersect(&ray, f64::INFINITY) {
             let x = hit.surface;
             let w_came = -ray.direction;
             if let Some((j, we)) = sensor.importance(&x, w_came) {
                 let w = if connected {
-                    self.landing_weight(sensor, from, &x, p_direction)
+                    self.landing_weight(rules, sensor, from, &x, p_direction)
                 } else {
                     1.0
                 };
@@ -280,14 +293,8 @@ impl Estimator for ParticleTracer {
             }
             let frame = scene.frame(&x);
             let wc = frame.to_local(w_came);
-            // f_s*(ω_n → ω_c) = f_s(ω_c → ω_n); the planted defect uses f_s(ω_n → ω_c).
-            let adjoint = |wn: DVec3| {
-                if defects.forward_bsdf {
-                    bsdf.eval(wn, wc)
-                } else {
-                    bsdf.eval_adjoint(wn, wc)
-                }
-            };
+            // f_s*(ω_n → ω_c) = f_s(ω_c → ω_n).
+            let adjoint = |wn: DVec3| rules.adjoint_bsdf(bsdf, wn, wc);
             if connects {
                 let u = DVec2::new(r.random(), r.random());
                 if let Some(c) = sensor.sample_connection(x.point, u) {
@@ -296,8 +303,8 @@ impl Estimator for ParticleTracer {
                     if f != 0.0 && self.visible(scene, &x, &c) {
                         let cos = wn.z.abs();
                         let p_dir = walk.directions.pdf(bsdf, wc, wn, Transport::Importance) * cos;
-                        let g = if defects.missing_cosine { 1.0 } else { cos };
-                        let w = self.connection_weight(c.pdf, p_dir);
+                        let g = rules.connection_cosine(cos);
+                        let w = self.connection_weight(rules, c.pdf, p_dir);
                         out.add_bounce(c.measurement, depth + 1, beta * f * g * c.importance * w);
                     }
                 }
@@ -307,7 +314,7 @@ impl Estimator for ParticleTracer {
             let Some(s) = walk.directions.sample(bsdf, wc, u, Transport::Importance) else {
                 break;
             };
-            beta *= adjoint(s.direction) / (s.pdf * defects.pdf_factor);
+            beta *= adjoint(s.direction) / rules.divisor_pdf(s.pdf);
             depth += 1;
             if !beta.is_finite() {
                 // The particle is undefined from here on and its splats cannot be placed:
@@ -315,7 +322,7 @@ impl Estimator for ParticleTracer {
                 out.add(0, f64::NAN);
                 break;
             }
-            match walk.roulette(beta / beta0, depth, r.random()) {
+            match walk.roulette(rules, beta / beta0, depth, r.random()) {
                 Some(factor) => beta *= factor,
                 None => break,
             }
@@ -323,9 +330,5 @@ impl Estimator for ParticleTracer {
             from = x.point;
             ray = x.spawn(frame.to_world(s.direction));
         }
-    }
-
-    fn diagnostics(&self, scene: &Scene, _sensor: &dyn Sensor) -> Vec<Diagnostic> {
-        self.walk.diagnostics(scene)
     }
 }

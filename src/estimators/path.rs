@@ -6,10 +6,9 @@
 //! a depth limit and depth-resolved output (`Tᵏ Le` per `k`).
 
 use super::estimator::{path_rng, Applicability, Estimator};
-use super::lights::{
-    area_light_pdf, has_samplable_light, sample_area_light, ByArea, EmitterSampling,
-};
-use super::mis::{Balance, Heuristic, Power};
+use super::lights::{area_light_pdf, has_samplable_light, sample_area_light, EmitterSampling};
+use super::mis::Heuristic;
+use super::rules::{Exact, Rules};
 use super::splats::Splats;
 use super::walk::{NextEvent, Walk};
 use super::Diagnostic;
@@ -19,14 +18,13 @@ use crate::sensors::{Sensor, SensorRay};
 use glam::{DVec2, DVec3};
 use rand::Rng;
 use rand_pcg::Pcg64;
-use std::sync::Arc;
 
 /// A path tracer; see the module docs. Build one with [`PathTracer::new`] and the
 /// `with_*` methods, or take a preset ([`PathTracer::uniform`], …).
 #[derive(Clone, Debug)]
 pub struct PathTracer {
     pub walk: Walk,
-    pub emitters: Arc<dyn EmitterSampling>,
+    pub emitters: EmitterSampling,
 }
 
 /// The vertex a path left from: where its direction was drawn, with which density.
@@ -45,7 +43,7 @@ impl PathTracer {
     pub fn new(walk: Walk) -> Self {
         Self {
             walk,
-            emitters: Arc::new(ByArea),
+            emitters: EmitterSampling::ByArea,
         }
     }
     /// Version 0.1: uniform projected-solid-angle sampling, no light sampling.
@@ -62,15 +60,15 @@ impl PathTracer {
     }
     /// BSDF and light sampling combined by the balance heuristic.
     pub fn mis_balance() -> Self {
-        Self::bsdf().with_next_event(NextEvent::Mis(Arc::new(Balance)))
+        Self::bsdf().with_next_event(NextEvent::Mis(Heuristic::Balance))
     }
     /// BSDF and light sampling combined by the power heuristic (β = 2).
     pub fn mis_power() -> Self {
-        Self::bsdf().with_next_event(NextEvent::Mis(Arc::new(Power::default())))
+        Self::bsdf().with_next_event(NextEvent::Mis(Heuristic::POWER))
     }
 
-    pub fn with_emitter_sampling(mut self, sampling: impl EmitterSampling + 'static) -> Self {
-        self.emitters = Arc::new(sampling);
+    pub fn with_emitter_sampling(mut self, sampling: EmitterSampling) -> Self {
+        self.emitters = sampling;
         self
     }
 
@@ -82,33 +80,30 @@ impl PathTracer {
     /// Direct light at `x`: one area-emitter sample plus every delta light, for a vertex
     /// whose scattering is `eval(ωi)` (per projected solid angle) and whose own direction
     /// sampler has density `pdf⊥(ωi)`.
+    #[inline]
     fn direct(
         &self,
+        rules: &impl Rules,
         scene: &Scene,
         x: &SurfacePoint,
         eval: impl Fn(DVec3) -> f64,
         pdf_projected: impl Fn(DVec3) -> f64,
         rng: &mut Pcg64,
     ) -> f64 {
-        let defects = &self.walk.defects;
         let skips = &self.walk.skips;
         let test_visibility = !skips.visibility || scene.features().occlusion;
         let u_select: f64 = rng.random();
         let u = DVec2::new(rng.random(), rng.random());
         let mut total = 0.0;
-        if let Some(ls) = sample_area_light(scene, self.emitters.as_ref(), x.point, u_select, u) {
+        if let Some(ls) = sample_area_light(scene, self.emitters, x.point, u_select, u) {
             let f = eval(ls.direction);
             if f != 0.0 && ls.le != 0.0 && (!test_visibility || scene.visible(x, &ls.point)) {
                 let cos = x.normal.dot(ls.direction).abs();
-                let mut c = f * ls.le * if defects.missing_cosine { 1.0 } else { cos } / ls.pdf;
+                let mut c = f * ls.le * rules.connection_cosine(cos) / ls.pdf;
                 if let NextEvent::Mis(h) = &self.walk.next_event {
                     let p_dir = pdf_projected(ls.direction) * cos;
                     if !(skips.single_strategy_mis && p_dir == 0.0) {
-                        c *= if defects.mis_mismatch {
-                            Power::default().weight(ls.pdf, p_dir)
-                        } else {
-                            h.weight(ls.pdf, p_dir)
-                        };
+                        c *= rules.next_event_weight(h, ls.pdf, p_dir);
                     }
                 }
                 total += c;
@@ -121,34 +116,35 @@ impl PathTracer {
             let f = eval(inc.direction);
             if f != 0.0 && (!test_visibility || scene.unoccluded(x, inc.direction, inc.distance)) {
                 let cos = x.normal.dot(inc.direction).abs();
-                total += f * inc.irradiance_normal * if defects.missing_cosine { 1.0 } else { cos };
+                total += f * inc.irradiance_normal * rules.connection_cosine(cos);
             }
         }
         total
     }
 
     /// The MIS (or NEE) weight of emission found at `x` by a direction drawn at `prev`.
-    fn emission_weight(&self, scene: &Scene, prev: &Option<Previous>, x: &SurfacePoint) -> f64 {
+    #[inline]
+    fn emission_weight(
+        &self,
+        rules: &impl Rules,
+        scene: &Scene,
+        prev: &Option<Previous>,
+        x: &SurfacePoint,
+    ) -> f64 {
         let Some(prev) = prev.filter(|p| p.next_event) else {
             return 1.0;
         };
         match &self.walk.next_event {
             NextEvent::None => 1.0,
             NextEvent::Always => {
-                if self.walk.defects.emission_twice || scene.emitter_pmf(x.primitive) == 0.0 {
-                    1.0
-                } else {
-                    0.0
-                }
+                rules.found_after_next_event(scene.emitter_pmf(x.primitive) != 0.0)
             }
             NextEvent::Mis(h) => {
-                let p_light = area_light_pdf(scene, self.emitters.as_ref(), prev.point, x);
+                let p_light = area_light_pdf(scene, self.emitters, prev.point, x);
                 if self.walk.skips.single_strategy_mis && p_light == 0.0 {
                     1.0
-                } else if self.walk.defects.mis_mismatch {
-                    Balance.weight(prev.pdf, p_light)
                 } else {
-                    h.weight(prev.pdf, p_light)
+                    rules.found_weight(h, prev.pdf, p_light)
                 }
             }
         }
@@ -163,6 +159,19 @@ impl PathTracer {
         rng: &mut Pcg64,
         out: &mut Splats,
     ) {
+        self.trace_by(&Exact, scene, sensor, sr, rng, out)
+    }
+
+    /// [`PathTracer::trace`] with the walk's factors taken from `rules`.
+    pub(crate) fn trace_by(
+        &self,
+        rules: &impl Rules,
+        scene: &Scene,
+        sensor: &dyn Sensor,
+        sr: SensorRay,
+        rng: &mut Pcg64,
+        out: &mut Splats,
+    ) {
         let walk = &self.walk;
         let j = sr.measurement;
         let beta0 = sr.weight;
@@ -171,6 +180,7 @@ impl PathTracer {
         let mut prev: Option<Previous> = None;
         if let Some(x0) = sr.start.filter(|_| next_event) {
             let d = self.direct(
+                rules,
                 scene,
                 &x0,
                 |w| {
@@ -196,7 +206,7 @@ impl PathTracer {
                 next_event: true,
             });
         }
-        let limit = walk.depth_limit();
+        let limit = walk.depth_limit(rules);
         let mut ray = sr.ray;
         let mut depth = 0;
         while let Some(hit) = scene.intersect(&ray, f64::INFINITY) {
@@ -204,7 +214,7 @@ impl PathTracer {
             let wo = -ray.direction;
             let le = scene.le(&x, wo);
             if le != 0.0 {
-                let w = self.emission_weight(scene, &prev, &x);
+                let w = self.emission_weight(rules, scene, &prev, &x);
                 if w != 0.0 {
                     out.add_bounce(j, depth, beta * w * le);
                 }
@@ -220,6 +230,7 @@ impl PathTracer {
             let wo_local = frame.to_local(wo);
             if next_event {
                 let d = self.direct(
+                    rules,
                     scene,
                     &x,
                     |wi| bsdf.eval(frame.to_local(wi), wo_local),
@@ -240,7 +251,7 @@ impl PathTracer {
             else {
                 break;
             };
-            beta *= s.value / (s.pdf * walk.defects.pdf_factor);
+            beta *= s.value / rules.divisor_pdf(s.pdf);
             depth += 1;
             if !beta.is_finite() {
                 // The sample is undefined from here on: record it so that it is counted,
@@ -248,7 +259,7 @@ impl PathTracer {
                 out.add_bounce(j, depth, f64::NAN);
                 break;
             }
-            match walk.roulette(beta / beta0, depth, rng.random()) {
+            match walk.roulette(rules, beta / beta0, depth, rng.random()) {
                 Some(factor) => beta *= factor,
                 None => break,
             }
@@ -302,17 +313,31 @@ impl Estimator for PathTracer {
     }
 
     fn sample(&self, scene: &Scene, sensor: &dyn Sensor, rng: &mut Pcg64, out: &mut Splats) {
+        self.sample_by(&Exact, scene, sensor, rng, out)
+    }
+
+    fn diagnostics(&self, scene: &Scene, _sensor: &dyn Sensor) -> Vec<Diagnostic> {
+        self.walk.diagnostics(scene)
+    }
+}
+
+impl PathTracer {
+    /// [`Estimator::sample`] with the walk's factors taken from `rules`.
+    pub(crate) fn sample_by(
+        &self,
+        rules: &impl Rules,
+        scene: &Scene,
+        sensor: &dyn Sensor,
+        rng: &mut Pcg64,
+        out: &mut Splats,
+    ) {
         for j in 0..sensor.measurements() {
             let mut r = path_rng(rng);
             let u1 = DVec2::new(r.random(), r.random());
             let u2 = DVec2::new(r.random(), r.random());
             if let Some(sr) = sensor.sample_ray(j, u1, u2) {
-                self.trace(scene, sensor, sr, &mut r, out);
+                self.trace_by(rules, scene, sensor, sr, &mut r, out);
             }
         }
-    }
-
-    fn diagnostics(&self, scene: &Scene, _sensor: &dyn Sensor) -> Vec<Diagnostic> {
-        self.walk.diagnostics(scene)
     }
 }

@@ -169,3 +169,20 @@ fn names_say_planted() {
         .starts_with("planted::ForwardBsdfInAdjoint — particle"));
     let _ = furnace_sphere(1.0, 1.0, 0.5).unwrap().scene().features();
 }
+
+#[test]
+fn planted_status_is_data() {
+    assert_eq!(PathTracer::nee().planted(), None);
+    assert_eq!(ParticleTracer::mis_power().planted(), None);
+    let on_particles = MissingCosine::on(ParticleTracer::connect());
+    assert_eq!(on_particles.planted(), Some(PlantedBug::MissingCosine));
+    let boxed: Box<dyn Estimator> = Box::new(PdfOffByFactor::new().with_factor(1.1));
+    assert_eq!(
+        (&boxed.as_ref()).planted(),
+        Some(PlantedBug::PdfOffByFactor { factor: 1.1 })
+    );
+    assert_eq!(
+        DepthOffByOne::new().planted().map(|b| b.to_string()),
+        Some("DepthOffByOne".to_string())
+    );
+}

@@ -241,14 +241,13 @@ impl MeasurementEstimator for LectureV01 {
     fn name(&self) -> String {
         "my path tracer v0.1".into()
     }
-    fn sample_measurement(
+    fn sample_measurement<R: rand::Rng + ?Sized>(
         &self,
         scene: &crate::scene::Scene,
         sensor: &dyn crate::sensors::Sensor,
         j: usize,
-        rng: &mut rand_pcg::Pcg64,
+        rng: &mut R,
     ) -> f64 {
-        use rand::Rng;
         let (u1, u2) = (
             glam::DVec2::new(rng.random(), rng.random()),
             glam::DVec2::new(rng.random(), rng.random()),

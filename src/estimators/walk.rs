@@ -1,12 +1,13 @@
 //! What path and particle tracers share: how directions are drawn, whether and how the
 //! next event (a light for paths, the sensor for particles) is sampled, Russian
-//! roulette, the depth limit, depth-resolved output, skips and planted defects.
+//! roulette, the depth limit, depth-resolved output and skips.
 
 use super::directions::{BsdfSampling, DirectionSampler, UniformProjected};
 use super::estimate::Diagnostic;
 use super::mis::Heuristic;
-use super::options::{Defects, Skips};
+use super::options::Skips;
 use super::roulette::RussianRoulette;
+use super::rules::Rules;
 use crate::scene::Scene;
 use std::sync::Arc;
 
@@ -16,7 +17,7 @@ use std::sync::Arc;
 pub enum NextEvent {
     None,
     Always,
-    Mis(Arc<dyn Heuristic>),
+    Mis(Heuristic),
 }
 
 /// Configuration shared by [`super::PathTracer`] and [`super::ParticleTracer`].
@@ -30,7 +31,6 @@ pub struct Walk {
     /// Report each bounce term `Tᵏ Le`, `k = 0..=max_depth`, separately.
     pub depth_resolved: bool,
     pub skips: Skips,
-    pub(crate) defects: Defects,
 }
 
 impl Walk {
@@ -42,7 +42,6 @@ impl Walk {
             max_depth: None,
             depth_resolved: false,
             skips: Skips::ALL,
-            defects: Defects::default(),
         }
     }
     pub fn uniform() -> Self {
@@ -52,15 +51,10 @@ impl Walk {
         Self::new(BsdfSampling)
     }
 
-    /// The depth at which a walk stops scattering (the planted off-by-one included).
-    pub(crate) fn depth_limit(&self) -> Option<usize> {
-        self.max_depth.map(|k| {
-            if self.defects.depth_off_by_one {
-                k + 1
-            } else {
-                k
-            }
-        })
+    /// The depth at which a walk stops scattering.
+    #[inline]
+    pub(crate) fn depth_limit(&self, rules: &impl Rules) -> Option<usize> {
+        self.max_depth.map(|k| rules.depth_limit(k))
     }
 
     pub(crate) fn terms(&self) -> usize {
@@ -73,7 +67,14 @@ impl Walk {
     /// Plays Russian roulette after `depth` bounces for relative throughput `relative`:
     /// `Some(factor)` to multiply the weight by when the path survives, `None` when it
     /// ends.
-    pub(crate) fn roulette(&self, relative: f64, depth: usize, u: f64) -> Option<f64> {
+    #[inline]
+    pub(crate) fn roulette(
+        &self,
+        rules: &impl Rules,
+        relative: f64,
+        depth: usize,
+        u: f64,
+    ) -> Option<f64> {
         let Some(rr) = &self.roulette else {
             return Some(1.0);
         };
@@ -84,11 +85,7 @@ impl Walk {
         if u >= q || q.is_nan() {
             return None;
         }
-        Some(if self.defects.roulette_undivided {
-            1.0
-        } else {
-            1.0 / q
-        })
+        Some(rules.survivor_factor(q))
     }
 
     pub(crate) fn describe(&self) -> String {

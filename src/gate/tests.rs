@@ -2,7 +2,7 @@
 //! size its plan claims to catch.
 
 use super::*;
-use crate::estimators::{MeasurementEstimator, PathTracer, PerMeasurement};
+use crate::estimators::{Applicability, Estimator, PathTracer, Splats};
 use crate::scene::named::{furnace_sphere, AnalyticScene};
 use crate::sensors::RadianceMeter;
 use glam::DVec3;
@@ -14,22 +14,21 @@ struct Biased {
     bias: f64,
 }
 
-impl MeasurementEstimator for Biased {
+impl Estimator for Biased {
     fn name(&self) -> String {
         format!("path tracer × (1 + {})", self.bias)
     }
-    fn sample_measurement(
-        &self,
-        scene: &Scene,
-        sensor: &dyn Sensor,
-        measurement: usize,
-        rng: &mut Pcg64,
-    ) -> f64 {
-        let mut splats = crate::estimators::Splats::new(sensor.measurements(), 1);
-        splats.begin();
-        self.inner.sample(scene, sensor, rng, &mut splats);
-        splats.end();
-        (1.0 + self.bias) * splats.finish()[measurement].mean()
+    fn applies(&self, _scene: &Scene, _sensor: &dyn Sensor) -> Applicability {
+        Applicability::Applies
+    }
+    fn sample(&self, scene: &Scene, sensor: &dyn Sensor, rng: &mut Pcg64, out: &mut Splats) {
+        for j in 0..sensor.measurements() {
+            let mut splats = Splats::new(sensor.measurements(), 1);
+            splats.begin();
+            self.inner.sample(scene, sensor, rng, &mut splats);
+            splats.end();
+            out.add(j, (1.0 + self.bias) * splats.finish()[j].mean());
+        }
     }
 }
 
@@ -55,10 +54,10 @@ fn the_planned_gate_passes_the_correct_estimator_and_rejects_a_half_percent_bias
     assert!(plan.power >= 0.99, "{plan:?}");
     let good = check_estimator(furnace.scene(), &meter, &pt, &expected, &plan.config).unwrap();
     assert!(good.passed(), "{good}");
-    let bad = PerMeasurement(Biased {
+    let bad = Biased {
         inner: PathTracer::bsdf(),
         bias: 0.005,
-    });
+    };
     let report = check_estimator(furnace.scene(), &meter, &bad, &expected, &plan.config).unwrap();
     assert_eq!(report.verdict, Verdict::Fail, "{report}");
     println!("{plan:?}\n{good}\n{report}");

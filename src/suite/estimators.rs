@@ -1,8 +1,9 @@
 //! The estimators a suite can name: a table of constructors. Adding one is adding a row.
-//! Planted-bug estimators (deliberately wrong, to show that the gates catch them) carry
-//! names that start with `planted_`.
+//! Whether a row is a planted bug (deliberately wrong, to show that the gates catch it)
+//! is what its estimator says ([`Estimator::planted`]), not its name; the planted rows
+//! are named `planted_…` for the reader.
 
-use crate::estimators::{planted, BySolidAngle, Estimator, ParticleTracer, PathTracer};
+use crate::estimators::{planted, BySolidAngle, Estimator, ParticleTracer, PathTracer, PlantedBug};
 use schemars::{JsonSchema, Schema, SchemaGenerator};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use std::borrow::Cow;
@@ -19,9 +20,13 @@ impl EstimatorEntry {
     pub fn build(&self) -> Box<dyn Estimator> {
         (self.build)()
     }
-    /// A deliberately wrong estimator.
+    /// The bug planted in this row's estimator, if it is deliberately wrong.
+    pub fn planted_bug(&self) -> Option<PlantedBug> {
+        self.build().planted()
+    }
+    /// Whether this row's estimator is deliberately wrong.
     pub fn planted(&self) -> bool {
-        self.name.starts_with("planted_")
+        self.planted_bug().is_some()
     }
 }
 
@@ -195,5 +200,45 @@ impl JsonSchema for EstimatorName {
             "type": "string",
             "oneOf": one_of,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The planted status comes from the estimator: exactly the seven planted rows say
+    /// they are planted, each with its own bug, and no correct row does. (It fails if a
+    /// planted type forgets to report its bug, or a correct estimator reports one.)
+    #[test]
+    fn planted_status_is_data() {
+        let planted: Vec<(&str, PlantedBug)> = ESTIMATORS
+            .iter()
+            .filter_map(|e| e.planted_bug().map(|b| (e.name, b)))
+            .collect();
+        let names: Vec<&str> = planted.iter().map(|(_, b)| b.name()).collect();
+        assert_eq!(
+            names,
+            [
+                "MissingCosine",
+                "PdfOffByFactor",
+                "RouletteNotDivided",
+                "MisWeightsNotSummingToOne",
+                "EmissionCountedTwice",
+                "ForwardBsdfInAdjoint",
+                "DepthOffByOne"
+            ],
+            "{planted:?}"
+        );
+        assert_eq!(
+            planted[1].1,
+            PlantedBug::PdfOffByFactor { factor: 2.0 },
+            "the factor is data too"
+        );
+        assert!(!EstimatorName::lookup("path_nee").unwrap().entry().planted());
+        assert!(EstimatorName::lookup("planted_missing_cosine")
+            .unwrap()
+            .entry()
+            .planted());
     }
 }

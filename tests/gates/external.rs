@@ -15,7 +15,6 @@ use furnace::scene::Scene;
 use furnace::sensors::Sensor;
 use glam::DVec2;
 use rand::Rng;
-use rand_pcg::Pcg64;
 
 /// The renderer author's path tracer.
 struct MyPathTracer {
@@ -26,12 +25,12 @@ impl MeasurementEstimator for MyPathTracer {
     fn name(&self) -> String {
         format!("my path tracer (divides by q: {})", self.divide_by_survival)
     }
-    fn sample_measurement(
+    fn sample_measurement<R: Rng + ?Sized>(
         &self,
         scene: &Scene,
         sensor: &dyn Sensor,
         j: usize,
-        rng: &mut Pcg64,
+        rng: &mut R,
     ) -> f64 {
         let mut u = || DVec2::new(rng.random(), rng.random());
         let Some(start) = sensor.sample_ray(j, u(), u()) else {

@@ -1,0 +1,236 @@
+//! Planted bugs: the real estimators with one deliberate defect each, for the gates to
+//! show that they catch what they are meant to catch. Each is a type of its own that
+//! wraps a [`PathTracer`] or [`ParticleTracer`] (`on(base)`; `new()` picks a base on
+//! which the defect matters) and runs the base's walk with rules of its own, which get
+//! one factor of the weight wrong; the production walk runs with the exact rules and
+//! has no planted branch. Each says what it is as data ([`Estimator::planted`] gives its
+//! [`PlantedBug`]) and names itself `planted::<Bug> — <base>`.
+
+mod bug;
+
+pub use bug::PlantedBug;
+
+use super::estimate::Diagnostic;
+use super::estimator::{Applicability, Estimator};
+use super::mis::Heuristic;
+use super::rules::Rules;
+use super::splats::Splats;
+use super::{ParticleTracer, PathTracer};
+use crate::scene::bsdf::Bsdf;
+use crate::scene::Scene;
+use crate::sensors::Sensor;
+use glam::DVec3;
+use rand_pcg::Pcg64;
+
+mod sealed {
+    use super::*;
+
+    /// A walk that can run with rules other than the exact ones.
+    pub trait Walker {
+        fn sample_by(
+            &self,
+            rules: &impl Rules,
+            scene: &Scene,
+            sensor: &dyn Sensor,
+            rng: &mut Pcg64,
+            out: &mut Splats,
+        );
+    }
+}
+
+/// An estimator whose walk a defect can be planted in: [`PathTracer`] and
+/// [`ParticleTracer`] (sealed).
+pub trait Traced: Estimator + Clone + sealed::Walker {}
+
+impl sealed::Walker for PathTracer {
+    fn sample_by(
+        &self,
+        rules: &impl Rules,
+        scene: &Scene,
+        sensor: &dyn Sensor,
+        rng: &mut Pcg64,
+        out: &mut Splats,
+    ) {
+        PathTracer::sample_by(self, rules, scene, sensor, rng, out)
+    }
+}
+impl Traced for PathTracer {}
+
+impl sealed::Walker for ParticleTracer {
+    fn sample_by(
+        &self,
+        rules: &impl Rules,
+        scene: &Scene,
+        sensor: &dyn Sensor,
+        rng: &mut Pcg64,
+        out: &mut Splats,
+    ) {
+        ParticleTracer::sample_by(self, rules, scene, sensor, rng, out)
+    }
+}
+impl Traced for ParticleTracer {}
+
+/// A planted type: `$name<T>` wrapping a `T: Traced` (plus `$field`s), its default base,
+/// the [`PlantedBug`] it reports, and the [`Rules`] methods it gets wrong.
+macro_rules! planted {
+    (
+        $(#[$doc:meta])* $name:ident $({ $($field:ident: $fty:ty = $default:expr),* })?,
+        $base_ty:ty, $base:expr,
+        |$me:ident| $bug:expr,
+        { $($rules:item)* }
+    ) => {
+        $(#[$doc])*
+        #[derive(Clone, Debug)]
+        pub struct $name<T = $base_ty> {
+            inner: T,
+            $($($field: $fty,)*)?
+        }
+
+        impl $name<$base_ty> {
+            /// The defect on its default base.
+            pub fn new() -> Self {
+                Self::on($base)
+            }
+        }
+
+        impl Default for $name<$base_ty> {
+            fn default() -> Self {
+                Self::new()
+            }
+        }
+
+        impl<T: Traced> $name<T> {
+            /// The defect planted in `base`.
+            pub fn on(base: T) -> Self {
+                Self {
+                    inner: base,
+                    $($($field: $default,)*)?
+                }
+            }
+        }
+
+        impl<T> Rules for $name<T> {
+            $($rules)*
+        }
+
+        impl<T: Traced> Estimator for $name<T> {
+            fn name(&self) -> String {
+                format!("planted::{} — {}", stringify!($name), self.inner.name())
+            }
+            fn applies(&self, scene: &Scene, sensor: &dyn Sensor) -> Applicability {
+                self.inner.applies(scene, sensor)
+            }
+            fn terms(&self) -> usize {
+                self.inner.terms()
+            }
+            fn sample(&self, scene: &Scene, sensor: &dyn Sensor, rng: &mut Pcg64, out: &mut Splats) {
+                sealed::Walker::sample_by(&self.inner, self, scene, sensor, rng, out)
+            }
+            fn diagnostics(&self, scene: &Scene, sensor: &dyn Sensor) -> Vec<Diagnostic> {
+                self.inner.diagnostics(scene, sensor)
+            }
+            fn planted(&self) -> Option<PlantedBug> {
+                let $me = self;
+                Some($bug)
+            }
+        }
+    };
+}
+
+planted!(
+    /// The receiver's `|cos θ|` left out of every connection (light sample, or
+    /// connection to the sensor). Default base: path tracing with next-event estimation.
+    MissingCosine, PathTracer, PathTracer::nee(),
+    |_me| PlantedBug::MissingCosine,
+    {
+        fn connection_cosine(&self, _cos: f64) -> f64 {
+            1.0
+        }
+    }
+);
+
+planted!(
+    /// Every direction's pdf taken twice as large as it is (weights halved per bounce).
+    /// Default base: BSDF-sampling path tracing. See [`PdfOffByFactor::with_factor`].
+    PdfOffByFactor { factor: f64 = 2.0 }, PathTracer, PathTracer::bsdf(),
+    |me| PlantedBug::PdfOffByFactor { factor: me.factor },
+    {
+        fn divisor_pdf(&self, pdf: f64) -> f64 {
+            pdf * self.factor
+        }
+    }
+);
+
+impl<T: Traced> PdfOffByFactor<T> {
+    /// The pdf multiplied by `factor` instead of 2.
+    pub fn with_factor(mut self, factor: f64) -> Self {
+        self.factor = factor;
+        self
+    }
+}
+
+planted!(
+    /// Russian roulette whose survivors are not divided by the survival probability.
+    /// Default base: BSDF-sampling path tracing with the default roulette.
+    RouletteNotDivided, PathTracer, PathTracer::bsdf(),
+    |_me| PlantedBug::RouletteNotDivided,
+    {
+        fn survivor_factor(&self, _q: f64) -> f64 {
+            1.0
+        }
+    }
+);
+
+planted!(
+    /// MIS weights that do not sum to one: the power heuristic for the light (or sensor)
+    /// sample, the balance heuristic for the BSDF sample. Default base: path tracing
+    /// with MIS (balance).
+    MisWeightsNotSummingToOne, PathTracer, PathTracer::mis_balance(),
+    |_me| PlantedBug::MisWeightsNotSummingToOne,
+    {
+        fn next_event_weight(&self, _h: &Heuristic, p_this: f64, p_other: f64) -> f64 {
+            Heuristic::POWER.weight(p_this, p_other)
+        }
+        fn found_weight(&self, _h: &Heuristic, p_this: f64, p_other: f64) -> f64 {
+            Heuristic::Balance.weight(p_this, p_other)
+        }
+    }
+);
+
+planted!(
+    /// Emission found by BSDF sampling added although next-event estimation counted it
+    /// (for particles: landings counted besides connections). Default base: path
+    /// tracing with next-event estimation.
+    EmissionCountedTwice, PathTracer, PathTracer::nee(),
+    |_me| PlantedBug::EmissionCountedTwice,
+    {
+        fn found_after_next_event(&self, _next_event_could_draw_it: bool) -> f64 {
+            1.0
+        }
+    }
+);
+
+planted!(
+    /// The forward BSDF `f_s(ω_n → ω_c)` used in the adjoint walk where `f_s*` is needed:
+    /// wrong for a non-reciprocal BSDF (the outgoing lobe, shading normals), right for a
+    /// reciprocal one. Default base: particle tracing with connections to the sensor.
+    ForwardBsdfInAdjoint, ParticleTracer, ParticleTracer::connect(),
+    |_me| PlantedBug::ForwardBsdfInAdjoint,
+    {
+        fn adjoint_bsdf(&self, bsdf: &dyn Bsdf, wn: DVec3, wc: DVec3) -> f64 {
+            bsdf.eval(wn, wc)
+        }
+    }
+);
+
+planted!(
+    /// One bounce more than the depth limit allows. Default base: BSDF-sampling path
+    /// tracing limited to 3 bounces (compare with `Σ_{k ≤ 3} Tᵏ Le`).
+    DepthOffByOne, PathTracer, PathTracer::bsdf().with_max_depth(Some(3)),
+    |_me| PlantedBug::DepthOffByOne,
+    {
+        fn depth_limit(&self, max_depth: usize) -> usize {
+            max_depth + 1
+        }
+    }
+);
