@@ -138,3 +138,69 @@ pub fn sample_particle(
     }
     None
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::bsdf::Black;
+    use crate::scene::emitter::{DiffuseEmission, PointLight};
+    use crate::scene::shape::Disk;
+    use crate::scene::{Primitive, SceneBuilder};
+
+    /// Two disks of different power and a point light. With uniform diffuse emitters and
+    /// lights chosen by power, every particle carries the whole `Σ Φ` (its weight is
+    /// `Φ_k / P(k)`), and stratified choices pick each light in proportion to its power;
+    /// a weight left undivided by `P(light)` (or by `p_A`) breaks the first check.
+    #[test]
+    fn every_particle_carries_the_whole_power() {
+        let mut b = SceneBuilder::new();
+        for (z, r, le) in [(1.0, 0.5, 2.0), (2.0, 0.25, 3.0)] {
+            b.add(
+                Primitive::new(
+                    Disk::new(DVec3::new(0.0, 0.0, z), -DVec3::Z, r).unwrap(),
+                    Black,
+                )
+                .emitting(DiffuseEmission::new(le).unwrap()),
+            );
+        }
+        b.add_light(PointLight::new(DVec3::new(0.0, 0.0, 3.0), 0.5).unwrap());
+        let scene = b.build().unwrap();
+        let phi = [PI * 2.0 * PI * 0.25, PI * 3.0 * PI * 0.0625, 4.0 * PI * 0.5];
+        let total: f64 = phi.iter().sum();
+        assert!((total_power(&scene) - total).abs() < 1e-12 * total);
+        let n = 3000;
+        let mut counts = [0usize; 3];
+        for i in 0..n {
+            let u = (i as f64 + 0.5) / n as f64;
+            let uv = DVec2::new(
+                ((i * 7 % 13) as f64 + 0.5) / 13.0,
+                ((i * 5 % 11) as f64 + 0.5) / 11.0,
+            );
+            let p = sample_particle(&scene, u, uv, DVec2::new(uv.y, uv.x)).unwrap();
+            assert!((p.weight - total).abs() < 1e-12 * total, "{p:?}");
+            let k = match p.origin {
+                ParticleOrigin::Surface { x, scale } => {
+                    let k = x.primitive.0;
+                    let area = PI * [0.25, 0.0625][k];
+                    let pmf = phi[k] / total;
+                    assert!((scale - area / pmf).abs() < 1e-12 * scale, "{p:?}");
+                    assert!(p.ray.direction.z < 0.0, "emits downwards: {p:?}");
+                    let cos = -p.ray.direction.z;
+                    assert!((p.direction_pdf - cos / PI).abs() < 1e-12);
+                    k
+                }
+                ParticleOrigin::Point { light, .. } => {
+                    assert_eq!(light, 0);
+                    assert_eq!(p.ray.origin, DVec3::new(0.0, 0.0, 3.0));
+                    2
+                }
+                ParticleOrigin::Beam => unreachable!("no beam in the scene"),
+            };
+            counts[k] += 1;
+        }
+        for k in 0..3 {
+            let expected = n as f64 * phi[k] / total;
+            assert!((counts[k] as f64 - expected).abs() <= 1.0, "{counts:?}");
+        }
+    }
+}

@@ -29,15 +29,19 @@ impl CollimatedBeam {
         })
     }
 
+    /// The unit direction `d` the beam travels along.
     pub fn direction(&self) -> DVec3 {
         self.direction
     }
+    /// `E0`: the irradiance on a surface perpendicular to the beam.
     pub fn irradiance(&self) -> f64 {
         self.irradiance
     }
+    /// The radius `r` of the beam's disk.
     pub fn radius(&self) -> f64 {
         self.radius
     }
+    /// The centre of the disk the beam leaves from.
     pub fn origin(&self) -> DVec3 {
         self.origin
     }

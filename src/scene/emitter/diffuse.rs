@@ -18,6 +18,8 @@ impl DiffuseEmission {
         })
     }
 
+    /// The radiance `Le` leaving the front side; a uniform emitter of area `A` has
+    /// power `Φ = π Le A`.
     pub fn le(&self) -> f64 {
         self.le
     }

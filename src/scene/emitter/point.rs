@@ -23,9 +23,11 @@ impl PointLight {
         })
     }
 
+    /// The light's position.
     pub fn position(&self) -> DVec3 {
         self.position
     }
+    /// Its radiant intensity `I` (W/sr), the same in every direction; power `Φ = 4π I`.
     pub fn intensity(&self) -> f64 {
         self.intensity
     }
