@@ -288,6 +288,30 @@ fn an_external_estimator_is_a_few_lines() {
     check(&e, 0, f.equilibrium_radiance());
 }
 
+/// `sample_measurement` takes any generator, sized or not (`R: Rng + ?Sized`, as
+/// `rand::distr::Distribution` does): through `&mut dyn RngCore` the same stream gives
+/// the same samples, bit for bit, as through the concrete `Pcg64`.
+#[test]
+fn a_measurement_estimator_takes_any_generator() {
+    use rand::{RngCore, SeedableRng};
+    let f = furnace_sphere(1.0, 1.0, 0.6).unwrap();
+    let meter = RadianceMeter::new(DVec3::new(0.2, -0.1, 0.3), DVec3::Z).unwrap();
+    let mut concrete = rand_pcg::Pcg64::seed_from_u64(9);
+    let mut inner = rand_pcg::Pcg64::seed_from_u64(9);
+    let erased: &mut dyn RngCore = &mut inner;
+    let a: Vec<f64> = (0..200)
+        .map(|_| LectureV01.sample_measurement(f.scene(), &meter, 0, &mut concrete))
+        .collect();
+    let b: Vec<f64> = (0..200)
+        .map(|_| LectureV01.sample_measurement(f.scene(), &meter, 0, erased))
+        .collect();
+    assert!(a.iter().any(|&v| v > 0.0), "{a:?}");
+    assert_eq!(
+        a.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+        b.iter().map(|v| v.to_bits()).collect::<Vec<_>>()
+    );
+}
+
 #[test]
 fn sphere_light_by_solid_angle() {
     // A sphere light of radius r, centre at height d above the origin of a plane:
