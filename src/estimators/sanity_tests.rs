@@ -241,14 +241,13 @@ impl MeasurementEstimator for LectureV01 {
     fn name(&self) -> String {
         "my path tracer v0.1".into()
     }
-    fn sample_measurement(
+    fn sample_measurement<R: rand::Rng + ?Sized>(
         &self,
         scene: &crate::scene::Scene,
         sensor: &dyn crate::sensors::Sensor,
         j: usize,
-        rng: &mut rand_pcg::Pcg64,
+        rng: &mut R,
     ) -> f64 {
-        use rand::Rng;
         let (u1, u2) = (
             glam::DVec2::new(rng.random(), rng.random()),
             glam::DVec2::new(rng.random(), rng.random()),
@@ -287,6 +286,30 @@ fn an_external_estimator_is_a_few_lines() {
     )
     .unwrap();
     check(&e, 0, f.equilibrium_radiance());
+}
+
+/// `sample_measurement` takes any generator, sized or not (`R: Rng + ?Sized`, as
+/// `rand::distr::Distribution` does): through `&mut dyn RngCore` the same stream gives
+/// the same samples, bit for bit, as through the concrete `Pcg64`.
+#[test]
+fn a_measurement_estimator_takes_any_generator() {
+    use rand::{RngCore, SeedableRng};
+    let f = furnace_sphere(1.0, 1.0, 0.6).unwrap();
+    let meter = RadianceMeter::new(DVec3::new(0.2, -0.1, 0.3), DVec3::Z).unwrap();
+    let mut concrete = rand_pcg::Pcg64::seed_from_u64(9);
+    let mut inner = rand_pcg::Pcg64::seed_from_u64(9);
+    let erased: &mut dyn RngCore = &mut inner;
+    let a: Vec<f64> = (0..200)
+        .map(|_| LectureV01.sample_measurement(f.scene(), &meter, 0, &mut concrete))
+        .collect();
+    let b: Vec<f64> = (0..200)
+        .map(|_| LectureV01.sample_measurement(f.scene(), &meter, 0, erased))
+        .collect();
+    assert!(a.iter().any(|&v| v > 0.0), "{a:?}");
+    assert_eq!(
+        a.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+        b.iter().map(|v| v.to_bits()).collect::<Vec<_>>()
+    );
 }
 
 #[test]

@@ -20,7 +20,6 @@ use furnace::scene::{Scene, SurfacePoint};
 use furnace::sensors::{PinholeCamera, Sensor};
 use glam::{DVec2, DVec3};
 use rand::Rng;
-use rand_pcg::Pcg64;
 
 /// The renderer author's direct-lighting integrator.
 struct MyDirectLighting {
@@ -31,12 +30,12 @@ impl MeasurementEstimator for MyDirectLighting {
     fn name(&self) -> String {
         format!("my direct lighting (light cosine: {})", self.light_cosine)
     }
-    fn sample_measurement(
+    fn sample_measurement<R: Rng + ?Sized>(
         &self,
         scene: &Scene,
         sensor: &dyn Sensor,
         j: usize,
-        rng: &mut Pcg64,
+        rng: &mut R,
     ) -> f64 {
         let mut u = || DVec2::new(rng.random(), rng.random());
         let Some(start) = sensor.sample_ray(j, u(), u()) else {
@@ -92,7 +91,7 @@ fn a_renderer_author_gates_a_camera_against_its_closed_form() {
         ));
     let mine = PerMeasurement(MyDirectLighting { light_cosine: true });
     let plan = gate.plan(&mine).unwrap();
-    assert!(plan.power >= budget::POWER, "{plan:?}");
+    assert!(plan.power() >= budget::POWER, "{plan:?}");
     let samples = plan.config.plan.samples.max(budget::MIN_SAMPLES);
     let good = gate.clone().samples(samples).check(&mine).unwrap();
     assert_eq!(good.verdict, Verdict::Pass, "{good}");
