@@ -18,7 +18,7 @@ const BIAS_SUITE: &str = r#"{
       "scene": {"furnace_sphere": {"radius": 1.0, "le": 1.0, "albedo": 0.5}},
       "sensors": [{"radiance_meter": {"position": [0.1, 0.2, -0.3], "direction": [0, 1, 0]}}],
       "estimators": ["path_bsdf", "path_nee", "planted_missing_cosine"],
-      "budget": {"bias": {"relative": 0.01, "power": 0.9, "max_samples": 2000000, "pilot_samples": 4000}},
+      "budget": {"bias": {"relative": 0.01, "power": 0.9, "max_samples": 2000000, "pilot_samples": 20000}},
       "alpha": 1e-4,
       "replicas": 4
     }
@@ -92,7 +92,7 @@ fn a_bias_budget_is_checked() {
         ),
         ("\"power\": 0.9", "\"power\": 1.5", "budget.bias.power"),
         (
-            "\"pilot_samples\": 4000",
+            "\"pilot_samples\": 20000",
             "\"pilot_samples\": 1",
             "budget.bias.pilot_samples",
         ),
@@ -103,4 +103,69 @@ fn a_bias_budget_is_checked() {
             .to_string();
         assert!(e.contains(field), "{e}");
     }
+}
+
+/// A furnace of ρ = 0.6 seen by a walk that stops after 3 bounces: the closed form is
+/// the truncated sum Σₖ₌₀³ ρᵏ Le = 2.176, not L = 2.5.
+const DEPTH_SUITE: &str = r#"{
+  "name": "depth",
+  "cases": [
+    {
+      "name": "furnace, depth 3",
+      "scene": {"furnace_sphere": {"radius": 1.0, "le": 1.0, "albedo": 0.6}},
+      "sensors": [{"radiance_meter": {"position": [0.1, 0.2, -0.3], "direction": [0, 1, 0]}}],
+      "estimators": ["path_bsdf_max_depth_3", "planted_depth_off_by_one", "path_bsdf"],
+      "budget": {"samples": 40000},
+      "alpha": 1e-4,
+      "sensitivity": {"relative_bias": 0.02}
+    }
+  ]
+}"#;
+
+#[test]
+fn a_depth_limited_estimator_is_judged_against_the_truncated_sum() {
+    let suite = ResolvedSuite::from_text(DEPTH_SUITE.into(), Path::new("depth.json")).unwrap();
+    let stop = AtomicBool::new(false);
+    let run = run_suite(
+        &suite,
+        &RunOptions {
+            seed: 1,
+            stop: &stop,
+        },
+        &Quiet,
+    )
+    .unwrap();
+    let [limited, off_by_one, full] = run.outcomes.as_slice() else {
+        panic!("three outcomes")
+    };
+    assert!(
+        (limited.expected - 2.176).abs() < 1e-12,
+        "{}",
+        limited.expected
+    );
+    assert!(limited.expected_source.contains("truncated after 3"));
+    assert_eq!(limited.verdict, Verdict::Pass, "{:?}", limited.reason);
+    // The planted off-by-one claims depth 3 and is judged against the same sum: it fails.
+    assert!((off_by_one.expected - 2.176).abs() < 1e-12);
+    assert_eq!(off_by_one.verdict, Verdict::Fail, "{:?}", off_by_one.reason);
+    // The unlimited estimator keeps the full solution.
+    assert!((full.expected - 2.5).abs() < 1e-12);
+    assert_eq!(full.verdict, Verdict::Pass, "{:?}", full.reason);
+}
+
+#[test]
+fn a_depth_limited_estimator_without_a_truncated_closed_form_is_refused() {
+    let text = DEPTH_SUITE.replace(
+        r#"{"radiance_meter": {"position": [0.1, 0.2, -0.3], "direction": [0, 1, 0]}}"#,
+        r#"{"irradiance_meter": {"primitive": 0, "region": "whole"}}"#,
+    );
+    let e = ResolvedSuite::from_text(text, Path::new("depth.json"))
+        .expect_err("accepted")
+        .to_string();
+    assert!(
+        e.contains("cases[0].estimators[0]")
+            && e.contains("stops after 3 bounces")
+            && e.contains("give the expected values"),
+        "{e}"
+    );
 }

@@ -59,6 +59,12 @@ pub trait Estimator: Send + Sync {
         1
     }
 
+    /// The bounce after which the estimator stops scattering, `K`: what it estimates is
+    /// the truncated Neumann sum `Σₖ₌₀ᴷ Tᵏ Le`, not `L`. `None` (the default): no limit.
+    fn max_depth(&self) -> Option<usize> {
+        None
+    }
+
     /// Draws one sample of every measurement of `sensor` into `out`.
     fn sample(&self, scene: &Scene, sensor: &dyn Sensor, rng: &mut Pcg64, out: &mut Splats);
 
@@ -84,6 +90,9 @@ impl<E: Estimator + ?Sized> Estimator for &E {
     }
     fn terms(&self) -> usize {
         (**self).terms()
+    }
+    fn max_depth(&self) -> Option<usize> {
+        (**self).max_depth()
     }
     fn sample(&self, scene: &Scene, sensor: &dyn Sensor, rng: &mut Pcg64, out: &mut Splats) {
         (**self).sample(scene, sensor, rng, out)

@@ -231,6 +231,10 @@ impl Estimator for ParticleTracer {
         self.walk.terms()
     }
 
+    fn max_depth(&self) -> Option<usize> {
+        self.walk.max_depth
+    }
+
     fn sample(&self, scene: &Scene, sensor: &dyn Sensor, rng: &mut Pcg64, out: &mut Splats) {
         self.sample_by(&Exact, scene, sensor, rng, out)
     }

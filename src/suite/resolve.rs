@@ -6,6 +6,7 @@ use super::error::{FieldError, SuiteError};
 use super::locate::{JsonPath, Locator};
 use super::spec::{located, Budget, Case, Expected, Suite};
 use crate::estimators::Estimator;
+use crate::scene::named::Truncated;
 use crate::scene::Scene;
 use crate::sensors::Sensor;
 use std::path::{Path, PathBuf};
@@ -39,6 +40,24 @@ pub struct ResolvedEstimator {
     pub name: &'static str,
     pub planted: bool,
     pub estimator: Box<dyn Estimator>,
+    /// Per sensor, the expected values of an estimator that does not estimate what the
+    /// sensor's own values are (a depth-limited one, whose closed form is the truncated
+    /// Neumann sum), with their source; `None`: the sensor's.
+    pub expected: Vec<Option<(Vec<f64>, String)>>,
+}
+
+impl ResolvedEstimator {
+    /// The values `sensor` is judged against with this estimator, and their source.
+    pub fn expected<'a>(
+        &'a self,
+        index: usize,
+        sensor: &'a ResolvedSensor,
+    ) -> (&'a [f64], &'a str) {
+        match self.expected.get(index) {
+            Some(Some((values, source))) => (values, source),
+            _ => (&sensor.expected, &sensor.source),
+        }
+    }
 }
 
 impl ResolvedSuite {
@@ -135,15 +154,48 @@ fn resolve_case(index: usize, case: &Case) -> Result<ResolvedCase, FieldError> {
             source,
         });
     }
-    let estimators = case
-        .estimators
-        .iter()
-        .map(|n| ResolvedEstimator {
+    let mut estimators = Vec::new();
+    for (j, n) in case.estimators.iter().enumerate() {
+        let estimator = n.entry().build();
+        let expected = match (estimator.max_depth(), &case.expected, &built.analytic) {
+            (Some(k), Expected::ClosedForm, Some(a)) if estimator.terms() == 1 => {
+                let truncated = Truncated {
+                    scene: a.as_ref(),
+                    max_bounce: k,
+                };
+                sensors
+                    .iter()
+                    .enumerate()
+                    .map(|(i, s)| {
+                        let values = s.sensor.closed_form(&truncated).map_err(|e| {
+                            FieldError::new(
+                                at.key("estimators").index(j),
+                                format!(
+                                    "`{}` stops after {k} bounces, so its expected value is the truncated sum Σₖ₌₀^{k} Tᵏ Le, which scene `{}` cannot give for sensor {i} ({e}): give the expected values",
+                                    n.as_str(),
+                                    case.scene.name()
+                                ),
+                            )
+                        })?;
+                        Ok(Some((
+                            values,
+                            format!(
+                                "closed form truncated after {k} bounces (Σₖ₌₀^{k} Tᵏ Le): {}",
+                                case.scene.recipe().closed_form()
+                            ),
+                        )))
+                    })
+                    .collect::<Result<Vec<_>, FieldError>>()?
+            }
+            _ => Vec::new(),
+        };
+        estimators.push(ResolvedEstimator {
             name: n.as_str(),
             planted: n.entry().planted(),
-            estimator: n.entry().build(),
-        })
-        .collect();
+            estimator,
+            expected,
+        });
+    }
     Ok(ResolvedCase {
         index,
         spec: case.clone(),

@@ -78,6 +78,7 @@ pub struct SuiteJob<'s> {
 impl<'s> SuiteJob<'s> {
     fn new(case: &'s ResolvedCase, sensor: usize, estimator: usize, run_seed: u64) -> Self {
         let (s, e) = (&case.sensors[sensor], &case.estimators[estimator]);
+        let (_, source) = e.expected(sensor, s);
         Self {
             key: JobKey {
                 case: case.index,
@@ -92,7 +93,7 @@ impl<'s> SuiteJob<'s> {
                 sensor_index: sensor,
                 estimator: e.name.into(),
                 planted: e.planted,
-                expected_source: s.source.clone(),
+                expected_source: source.to_owned(),
             },
             case,
             applicability: e.estimator.applies(&case.scene, s.sensor.as_ref()),
@@ -114,7 +115,7 @@ impl<'s> SuiteJob<'s> {
             scene: &self.case.scene,
             sensor: s.sensor.as_ref(),
             estimator: e.estimator.as_ref(),
-            expected: &s.expected,
+            expected: e.expected(self.key.sensor, s).0,
             budget: self.case.spec.budget,
             alpha: self.case.spec.alpha,
             replicas: self.case.spec.replicas,

@@ -123,6 +123,10 @@ macro_rules! planted {
             fn terms(&self) -> usize {
                 self.inner.terms()
             }
+            /// The depth it claims (a planted off-by-one claims its base's).
+            fn max_depth(&self) -> Option<usize> {
+                self.inner.max_depth()
+            }
             fn sample(&self, scene: &Scene, sensor: &dyn Sensor, rng: &mut Pcg64, out: &mut Splats) {
                 sealed::Walker::sample_by(&self.inner, self, scene, sensor, rng, out)
             }

@@ -8,6 +8,7 @@ mod lambert;
 mod point_light;
 mod receiver;
 mod rect_light;
+mod truncated;
 mod zoned_sphere;
 
 pub use beam::PlaneUnderBeam;
@@ -16,6 +17,7 @@ pub use furnace::{furnace_box, furnace_sphere, Furnace};
 pub use lambert::polygon_irradiance;
 pub use point_light::PlaneUnderPointLight;
 pub use rect_light::PlaneUnderRectangle;
+pub use truncated::Truncated;
 pub use zoned_sphere::{partly_emitting_sphere, split_sphere, TwoZoneSphere, Zone};
 
 use super::{Scene, SurfacePoint};
