@@ -2,6 +2,11 @@
 //!
 //! Update: Welford (1962), `δ = x − x̄ₙ₋₁, x̄ₙ = x̄ₙ₋₁ + δ/n, M2ₙ = M2ₙ₋₁ + δ(x − x̄ₙ)`.
 //! Merge: Chan, Golub & LeVeque (1979), `M2 = M2ₐ + M2_b + δ² nₐ n_b / n`, `δ = x̄_b − x̄ₐ`.
+//! Third and fourth central moments beside them, one-pass and pairwise: Pébay (2008),
+//! "Formulas for robust, one-pass parallel computation of covariances and arbitrary-order
+//! statistical moments", Sandia SAND2008-6212, eqs. (1.5)–(1.6) (Terriberry 2007 for the
+//! push). They are computed from the old mean and M2, beside the original arithmetic, so
+//! `count`, `mean`, `M2`, `min`, `max` are bit-identical to the two-moment accumulator.
 
 use serde::{Deserialize, Serialize};
 use std::iter::FromIterator;
@@ -14,6 +19,10 @@ use std::ops::{Add, AddAssign};
 /// An empty accumulator stores `min = max = 0` (so that `Default`, `PartialEq` and JSON
 /// round trips are well behaved); the accessors report `NaN` for statistics that are
 /// undefined for the current count.
+///
+/// It also keeps the number of non-zero finite samples and the third and fourth central
+/// moment sums `M3 = Σ (xᵢ − x̄)³`, `M4 = Σ (xᵢ − x̄)⁴` (absent from shard files written
+/// before they existed: they read as 0 there, see `#[serde(default)]`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Accumulator {
     count: u64,
@@ -22,6 +31,12 @@ pub struct Accumulator {
     m2: f64,
     min: f64,
     max: f64,
+    #[serde(default)]
+    nonzero: u64,
+    #[serde(default)]
+    m3: f64,
+    #[serde(default)]
+    m4: f64,
 }
 
 impl Accumulator {
@@ -49,9 +64,35 @@ impl Accumulator {
             self.max = self.max.max(x);
         }
         self.count += 1;
+        self.nonzero += u64::from(x != 0.0);
         let delta = x - self.mean;
+        // Pébay (2008) eq. (1.5) with n the new count: δₙ = δ/n, t = δ·δₙ·(n − 1),
+        // M4 += t δₙ² (n² − 3n + 3) + 6 δₙ² M2 − 4 δₙ M3, M3 += t δₙ (n − 2) − 3 δₙ M2,
+        // both from the old M2 and M3 (so they come before M2's update).
+        let n = self.count as f64;
+        let delta_n = delta / n;
+        let delta_n2 = delta_n * delta_n;
+        let t = delta * delta_n * (n - 1.0);
+        self.m4 += t * delta_n2 * (n * n - 3.0 * n + 3.0) + 6.0 * delta_n2 * self.m2
+            - 4.0 * delta_n * self.m3;
+        self.m3 += t * delta_n * (n - 2.0) - 3.0 * delta_n * self.m2;
         self.mean += delta / self.count as f64;
         self.m2 += delta * (x - self.mean);
+    }
+
+    /// An accumulator of `n` zeros, exactly what `n` pushes of `0.0` give (and what
+    /// merging `n` zeros by doubling gives): count `n`, every moment 0.
+    pub fn zeros(n: u64) -> Self {
+        Accumulator {
+            count: n,
+            ..Self::default()
+        }
+    }
+
+    /// Folds in `n` zero samples at once: the same as [`Accumulator::merge`] with
+    /// [`Accumulator::zeros`]`(n)`.
+    pub fn merge_zeros(&mut self, n: u64) {
+        self.merge(&Self::zeros(n));
     }
 
     /// Folds `other` into `self` (Chan, Golub & LeVeque 1979 pairwise update).
@@ -70,6 +111,20 @@ impl Accumulator {
         let nb = other.count as f64;
         let n = na + nb;
         let delta = other.mean - self.mean;
+        // Pébay (2008) eq. (1.6), from the old M2ₐ, M3ₐ (so before they are updated):
+        // M3 = M3ₐ + M3_b + δ³ nₐn_b(nₐ − n_b)/n² + 3δ(nₐM2_b − n_bM2ₐ)/n,
+        // M4 = M4ₐ + M4_b + δ⁴ nₐn_b(nₐ² − nₐn_b + n_b²)/n³ + 6δ²(nₐ²M2_b + n_b²M2ₐ)/n²
+        //      + 4δ(nₐM3_b − n_bM3ₐ)/n.
+        let d2 = delta * delta;
+        let nab = na * nb;
+        self.m4 += other.m4
+            + d2 * d2 * nab * (na * na - nab + nb * nb) / (n * n * n)
+            + 6.0 * d2 * (na * na * other.m2 + nb * nb * self.m2) / (n * n)
+            + 4.0 * delta * (na * other.m3 - nb * self.m3) / n;
+        self.m3 += other.m3
+            + d2 * delta * nab * (na - nb) / (n * n)
+            + 3.0 * delta * (na * other.m2 - nb * self.m2) / n;
+        self.nonzero += other.nonzero;
         // Weighted form of the mean is the better conditioned one when nₐ ≈ n_b.
         self.mean = if self.count >= other.count {
             self.mean + delta * (nb / n)
@@ -139,6 +194,50 @@ impl Accumulator {
     /// Standard error of the mean `s / √n`; `NaN` when `n < 2`.
     pub fn std_error(&self) -> f64 {
         (self.variance() / self.count as f64).sqrt()
+    }
+
+    /// Number of finite samples different from 0 (the contributions of a measurement).
+    pub fn nonzero(&self) -> u64 {
+        self.nonzero
+    }
+
+    /// Third central moment sum `M3 = Σ (xᵢ − x̄)³`; `NaN` when empty.
+    pub fn m3(&self) -> f64 {
+        if self.count == 0 {
+            f64::NAN
+        } else {
+            self.m3
+        }
+    }
+
+    /// Fourth central moment sum `M4 = Σ (xᵢ − x̄)⁴`; `NaN` when empty.
+    pub fn m4(&self) -> f64 {
+        if self.count == 0 {
+            f64::NAN
+        } else {
+            self.m4
+        }
+    }
+
+    /// Sample skewness `g₁ = √n M3 / M2^{3/2}` (the moment estimator `m₃/m₂^{3/2}`; Joanes
+    /// & Gill 1998, "Comparing measures of sample skewness and kurtosis", The Statistician
+    /// 47). `NaN` when `n < 2` or `M2 = 0`.
+    pub fn skewness(&self) -> f64 {
+        if self.count < 2 || self.m2 <= 0.0 {
+            f64::NAN
+        } else {
+            (self.count as f64).sqrt() * self.m3 / (self.m2 * self.m2.sqrt())
+        }
+    }
+
+    /// Sample excess kurtosis `g₂ = n M4 / M2² − 3` (moment estimator `m₄/m₂² − 3`; Joanes &
+    /// Gill 1998). `NaN` when `n < 2` or `M2 = 0`.
+    pub fn excess_kurtosis(&self) -> f64 {
+        if self.count < 2 || self.m2 <= 0.0 {
+            f64::NAN
+        } else {
+            self.count as f64 * self.m4 / (self.m2 * self.m2) - 3.0
+        }
     }
 
     /// Smallest finite sample; `NaN` when empty.

@@ -17,6 +17,8 @@ pub mod convergence;
 pub mod dist;
 pub mod error;
 pub mod ks;
+#[cfg(test)]
+mod moments_tests;
 pub mod multiple;
 pub mod one_sample;
 pub mod power;
