@@ -36,6 +36,16 @@ pub enum StatsError {
         /// The offending value.
         value: f64,
     },
+    /// A parameter outside its allowed range.
+    #[error("{what} = {value} is out of range: allowed {range}")]
+    OutOfRange {
+        /// Which input.
+        what: &'static str,
+        /// The offending value.
+        value: f64,
+        /// The allowed range, e.g. "(0, 1)".
+        range: &'static str,
+    },
     /// Inputs that must have equal lengths do not.
     #[error("mismatched lengths: {0} vs {1}")]
     LengthMismatch(usize, usize),

@@ -23,6 +23,9 @@ pub mod multiple;
 pub mod one_sample;
 pub mod power;
 pub mod student_t;
+pub mod tail;
+#[cfg(test)]
+mod tail_tests;
 pub mod welch;
 
 pub use accumulator::Accumulator;
@@ -40,4 +43,5 @@ pub use one_sample::{
     confidence_interval, equal_to_rounding, one_sample_t_test, OneSampleResult, ROUNDING_TOLERANCE,
 };
 pub use power::{power, samples_to_detect};
+pub use tail::{NoTailFit, TailFit, TailSketch, HEAVY_TAIL_K};
 pub use welch::{welch_satterthwaite_dof, welch_t_test, WelchResult};

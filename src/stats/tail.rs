@@ -1,0 +1,397 @@
+//! The largest values of a measurement, kept exactly and mergeably, and the tail index
+//! fitted to them.
+//!
+//! [`TailSketch`] keeps the `K` largest finite values in a min-heap: a value below the
+//! current `K`-th largest costs one comparison. The top `K` of a union is the top `K` of
+//! the two tops, so merging is exact and the kept multiset (hence every fit) is
+//! bit-identical for any batching, thread count or sharding.
+//!
+//! The fit ([`TailSketch::tail_fit`]) follows Pareto-smoothed importance sampling (Vehtari,
+//! Simpson, Gelman, Yao & Gabry, "Pareto Smoothed Importance Sampling", JMLR 25, 2024): the
+//! generalized Pareto shape `k` of the exceedances over the `(M+1)`-th largest value,
+//! `M = min(K − 1, ⌊3√N⌋, ⌊N/5⌋)`, by Zhang & Stephens (2009, Technometrics 51, "A new and
+//! efficient estimation method for the generalized Pareto distribution"), with PSIS'
+//! weakly informative prior `k ← (M k + 10·½)/(M + 10)`. A distribution with tail
+//! `P(X > x) ∝ x^{−a}` has `k = 1/a`; its variance is infinite when `k > 1/2`, and PSIS
+//! calls `k > 0.7` unreliable. The asymptotic standard error of the shape is
+//! `(1 + k)/√M` (maximum likelihood, Smith 1985, Biometrika 72; Hosking & Wallis 1987,
+//! Technometrics 29), to which Zhang & Stephens' estimator is close in efficiency.
+//!
+//! Zhang & Stephens over Hill's estimator: the generalized Pareto fit is invariant to a
+//! shift of the data (Hill's `(1/M) Σ ln(X₍ᵢ₎/X₍M+1₎)` is not, and needs positive values),
+//! and it is what PSIS calibrated its `1/2` and `0.7` thresholds on.
+//!
+//! The flag rule and its calibration are in [`HEAVY_TAIL_K`].
+
+use super::error::{sig, StatsError};
+use serde::{Deserialize, Serialize};
+use std::cmp::{Ordering, Reverse};
+use std::collections::BinaryHeap;
+use std::fmt;
+use thiserror::Error;
+
+/// The smallest capacity of a [`TailSketch`].
+pub const MIN_CAPACITY: usize = 16;
+/// The largest capacity of a [`TailSketch`].
+pub const MAX_CAPACITY: usize = 1 << 20;
+/// The fewest samples a tail fit accepts: `⌊3√N⌋` and `⌊N/5⌋` are then ≥ 20.
+pub const MIN_FIT_SAMPLES: u64 = 100;
+/// The fewest distinct strictly positive exceedances a tail fit accepts.
+pub const MIN_EXCEEDANCES: usize = 10;
+
+/// The flag rule: a measurement is diagnosed heavy-tailed when the fitted shape exceeds
+/// `HEAVY_TAIL_K`.
+///
+/// Calibration (`stats::tail_tests`, `K = 1024`, 200 seeds each; reproduced by
+/// `cargo test --release --lib stats::tail_tests::calibration -- --ignored --nocapture`):
+/// see the report in the module's test file; at this threshold the well-behaved set
+/// (uniform, exponential, log-normal σ = 1, 90 % zeros + exponential) is flagged at most
+/// at the rates stated there, and Pareto with `a ∈ {1.5, 1.8}` as stated there.
+pub const HEAVY_TAIL_K: f64 = 0.7;
+
+/// A value ordered by `f64::total_cmp`, for the heap.
+#[derive(Clone, Copy, Debug)]
+struct Key(f64);
+
+impl PartialEq for Key {
+    fn eq(&self, other: &Self) -> bool {
+        self.0.total_cmp(&other.0) == Ordering::Equal
+    }
+}
+impl Eq for Key {}
+impl PartialOrd for Key {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for Key {
+    fn cmp(&self, other: &Self) -> Ordering {
+        self.0.total_cmp(&other.0)
+    }
+}
+
+/// The `K` largest finite values of a stream and the number of finite values seen.
+/// Memory O(K); serialized as `{capacity, count, non_finite, largest}` with `largest`
+/// sorted in decreasing order.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(into = "SketchRepr", try_from = "SketchRepr")]
+pub struct TailSketch {
+    capacity: usize,
+    count: u64,
+    non_finite: u64,
+    heap: BinaryHeap<Reverse<Key>>,
+}
+
+#[derive(Serialize, Deserialize)]
+struct SketchRepr {
+    capacity: usize,
+    count: u64,
+    #[serde(default)]
+    non_finite: u64,
+    largest: Vec<f64>,
+}
+
+impl From<TailSketch> for SketchRepr {
+    fn from(s: TailSketch) -> Self {
+        SketchRepr {
+            capacity: s.capacity,
+            count: s.count,
+            non_finite: s.non_finite,
+            largest: s.largest(),
+        }
+    }
+}
+
+impl TryFrom<SketchRepr> for TailSketch {
+    type Error = StatsError;
+    fn try_from(r: SketchRepr) -> Result<Self, StatsError> {
+        let mut s = TailSketch::new(r.capacity)?;
+        if r.largest.len() > r.capacity || r.largest.len() as u64 > r.count {
+            return Err(StatsError::Degenerate(
+                "tail sketch holds more values than its capacity or count",
+            ));
+        }
+        if let Some(&value) = r.largest.iter().find(|x| !x.is_finite()) {
+            return Err(StatsError::NotFinite {
+                what: "tail sketch value",
+                value,
+            });
+        }
+        s.heap
+            .extend(r.largest.into_iter().map(|x| Reverse(Key(x))));
+        s.count = r.count;
+        s.non_finite = r.non_finite;
+        Ok(s)
+    }
+}
+
+impl PartialEq for TailSketch {
+    fn eq(&self, other: &Self) -> bool {
+        let bits =
+            |s: &TailSketch| -> Vec<u64> { s.largest().iter().map(|x| x.to_bits()).collect() };
+        self.capacity == other.capacity
+            && self.count == other.count
+            && self.non_finite == other.non_finite
+            && bits(self) == bits(other)
+    }
+}
+
+impl TailSketch {
+    /// An empty sketch keeping the `capacity` largest values,
+    /// `capacity ∈ [MIN_CAPACITY, MAX_CAPACITY]` = [16, 2²⁰].
+    pub fn new(capacity: usize) -> Result<Self, StatsError> {
+        if !(MIN_CAPACITY..=MAX_CAPACITY).contains(&capacity) {
+            return Err(StatsError::OutOfRange {
+                what: "tail sketch capacity",
+                value: capacity as f64,
+                range: "[16, 1048576]",
+            });
+        }
+        Ok(TailSketch {
+            capacity,
+            count: 0,
+            non_finite: 0,
+            heap: BinaryHeap::with_capacity(capacity),
+        })
+    }
+
+    /// Adds one value; non-finite values are only counted.
+    #[inline]
+    pub fn push(&mut self, x: f64) {
+        if !x.is_finite() {
+            self.non_finite += 1;
+            return;
+        }
+        self.count += 1;
+        if self.heap.len() < self.capacity {
+            self.heap.push(Reverse(Key(x)));
+        } else if let Some(mut min) = self.heap.peek_mut() {
+            if x > min.0 .0 {
+                *min = Reverse(Key(x));
+            }
+        }
+    }
+
+    /// Adds `n` zeros at once (what pushing them one by one gives, in O(min(n, K) log K)).
+    pub fn push_zeros(&mut self, n: u64) {
+        let pushes = n.min(self.capacity as u64);
+        for _ in 0..pushes {
+            self.push(0.0);
+        }
+        self.count += n - pushes;
+    }
+
+    /// Folds `other` in: the top `K` of the union, `K` the smaller of the two capacities
+    /// (sketches of one measurement share theirs).
+    pub fn merge(&mut self, other: &TailSketch) {
+        self.count += other.count;
+        self.non_finite += other.non_finite;
+        self.capacity = self.capacity.min(other.capacity);
+        for &Reverse(Key(x)) in other.heap.iter() {
+            if self.heap.len() < self.capacity {
+                self.heap.push(Reverse(Key(x)));
+            } else if let Some(mut min) = self.heap.peek_mut() {
+                if x > min.0 .0 {
+                    *min = Reverse(Key(x));
+                }
+            }
+        }
+        while self.heap.len() > self.capacity {
+            self.heap.pop();
+        }
+    }
+
+    /// The capacity `K`.
+    pub fn capacity(&self) -> usize {
+        self.capacity
+    }
+
+    /// Number of finite values seen.
+    pub fn count(&self) -> u64 {
+        self.count
+    }
+
+    /// Number of non-finite values seen (never kept).
+    pub fn non_finite(&self) -> u64 {
+        self.non_finite
+    }
+
+    /// The kept values, largest first (at most `K`).
+    pub fn largest(&self) -> Vec<f64> {
+        let mut v: Vec<f64> = self.heap.iter().map(|r| r.0 .0).collect();
+        v.sort_unstable_by(|a, b| b.total_cmp(a));
+        v
+    }
+
+    /// The tail length `M = min(K − 1, ⌊3√N⌋, ⌊N/5⌋)` used by the fit (PSIS' rule).
+    pub fn tail_len(&self) -> usize {
+        let n = self.count as f64;
+        let m = (3.0 * n.sqrt()).floor().min((n / 5.0).floor());
+        (m as usize).min(self.capacity - 1)
+    }
+
+    /// The generalized Pareto fit to the exceedances over the `(M+1)`-th largest value,
+    /// or why there is none.
+    pub fn tail_fit(&self) -> Result<TailFit, NoTailFit> {
+        if self.count < MIN_FIT_SAMPLES {
+            return Err(NoTailFit::TooFewSamples {
+                count: self.count,
+                needed: MIN_FIT_SAMPLES,
+            });
+        }
+        let m = self.tail_len();
+        let top = self.largest();
+        let threshold = top[m];
+        let mut y: Vec<f64> = top[..m]
+            .iter()
+            .map(|x| x - threshold)
+            .filter(|&d| d > 0.0)
+            .collect();
+        let distinct = 1 + y.windows(2).filter(|w| w[0] != w[1]).count();
+        if y.is_empty() || distinct < MIN_EXCEEDANCES {
+            return Err(NoTailFit::FewExceedances {
+                exceedances: if y.is_empty() { 0 } else { distinct },
+                tail_len: m,
+                threshold,
+                needed: MIN_EXCEEDANCES,
+            });
+        }
+        y.reverse(); // ascending
+        let (k, sigma) = zhang_stephens(&y);
+        let k = (y.len() as f64 * k + 10.0 * 0.5) / (y.len() as f64 + 10.0);
+        Ok(TailFit {
+            k,
+            sigma,
+            std_error: (1.0 + k).abs() / (y.len() as f64).sqrt(),
+            exceedances: y.len(),
+            tail_len: m,
+            threshold,
+            count: self.count,
+        })
+    }
+}
+
+/// Zhang & Stephens (2009) estimate `(k, σ)` of the generalized Pareto distribution
+/// `F(y) = 1 − (1 + k y/σ)^{−1/k}` from exceedances `y > 0` sorted ascending: the posterior
+/// mean of `θ = −k/σ` over the grid `θⱼ = 1/y₍ₘ₎ + (1 − √(g/(j − ½)))/(3 y*)`, `g = 30 + ⌊√m⌋`,
+/// `y*` the first quartile, weighted by the profile likelihood
+/// `m (ln(−θ/k(θ)) − k(θ) − 1)`, `k(θ) = mean ln(1 − θ y)`; then `k = mean ln(1 − θ̂ y)`,
+/// `σ = −k/θ̂` (their §3; here `k > 0` is a heavy tail, as in PSIS).
+pub fn zhang_stephens(y: &[f64]) -> (f64, f64) {
+    let m = y.len();
+    let mf = m as f64;
+    let grid = 30 + (mf.sqrt().floor() as usize);
+    let quartile = y[((mf / 4.0 + 0.5).floor() as usize).max(1) - 1];
+    let y_max = y[m - 1];
+    let mean_log = |theta: f64| y.iter().map(|&v| (-theta * v).ln_1p()).sum::<f64>() / mf;
+    let thetas: Vec<f64> = (1..=grid)
+        .map(|j| 1.0 / y_max + (1.0 - (grid as f64 / (j as f64 - 0.5)).sqrt()) / (3.0 * quartile))
+        .collect();
+    let log_lik: Vec<f64> = thetas
+        .iter()
+        .map(|&t| {
+            let k = mean_log(t);
+            let l = mf * ((-t / k).ln() - k - 1.0);
+            if l.is_nan() {
+                f64::NEG_INFINITY
+            } else {
+                l
+            }
+        })
+        .collect();
+    let top = log_lik.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let weights: Vec<f64> = log_lik.iter().map(|l| (l - top).exp()).collect();
+    let total: f64 = weights.iter().sum();
+    let theta = thetas.iter().zip(&weights).map(|(t, w)| t * w).sum::<f64>() / total;
+    let k = mean_log(theta);
+    (k, -k / theta)
+}
+
+/// A generalized Pareto fit to a measurement's largest values.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct TailFit {
+    /// Shape `k̂` (tail exponent `1/k̂` when positive); `> 1/2`: infinite variance.
+    pub k: f64,
+    /// Scale `σ̂` of the exceedances.
+    pub sigma: f64,
+    /// Asymptotic standard error `(1 + k̂)/√M` of `k̂`.
+    pub std_error: f64,
+    /// Strictly positive exceedances the fit used (`M` less ties at the threshold).
+    pub exceedances: usize,
+    /// Tail length `M`.
+    pub tail_len: usize,
+    /// The `(M+1)`-th largest value.
+    pub threshold: f64,
+    /// Finite values seen `N`.
+    pub count: u64,
+}
+
+impl TailFit {
+    /// Whether the rule of [`HEAVY_TAIL_K`] flags the tail as heavy (variance likely
+    /// infinite, the t interval not valid).
+    pub fn heavy(&self) -> bool {
+        self.k > HEAVY_TAIL_K
+    }
+}
+
+impl fmt::Display for TailFit {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "tail index k̂ ≈ {} ± {} (Pareto fit to the {} largest of {} values",
+            sig(self.k, 2),
+            sig(self.std_error, 1),
+            self.exceedances,
+            self.count
+        )?;
+        if self.k > 0.0 {
+            write!(f, "; tail exponent 1/k̂ ≈ {}", sig(1.0 / self.k, 2))?;
+        }
+        write!(f, "): ")?;
+        if self.k >= 1.0 {
+            write!(
+                f,
+                "the mean itself may be infinite; the interval is not valid"
+            )
+        } else if self.heavy() {
+            write!(f, "the variance is infinite, the interval is not valid")
+        } else if self.k > 0.5 {
+            write!(
+                f,
+                "the variance may be infinite (k̂ > 1/2, below the flag threshold {HEAVY_TAIL_K})"
+            )
+        } else {
+            write!(f, "no sign of infinite variance")
+        }
+    }
+}
+
+/// Why a measurement's tail cannot be fitted.
+#[derive(Clone, Debug, Error, PartialEq)]
+pub enum NoTailFit {
+    /// Fewer samples than a fit needs.
+    #[error("only {count} samples; a tail fit needs at least {needed}")]
+    TooFewSamples {
+        /// Finite values seen.
+        count: u64,
+        /// The minimum, [`MIN_FIT_SAMPLES`].
+        needed: u64,
+    },
+    /// Too few of the largest values exceed the threshold (most are tied with it: a
+    /// measurement with few non-zero values, or one taking few distinct values).
+    #[error(
+        "only {exceedances} distinct values among the {tail_len} largest exceed the threshold \
+         {} (a fit needs {needed}): too few distinct large values to judge the tail",
+        sig(*threshold, 3)
+    )]
+    FewExceedances {
+        /// Distinct values strictly above the threshold.
+        exceedances: usize,
+        /// Tail length `M`.
+        tail_len: usize,
+        /// The `(M+1)`-th largest value.
+        threshold: f64,
+        /// The minimum, [`MIN_EXCEEDANCES`].
+        needed: usize,
+    },
+}
