@@ -20,6 +20,9 @@ pub mod ks;
 #[cfg(test)]
 mod moments_tests;
 pub mod multiple;
+pub mod normality;
+#[cfg(test)]
+mod normality_tests;
 pub mod one_sample;
 pub mod power;
 pub mod student_t;
@@ -39,9 +42,12 @@ pub use dist::{
 pub use error::StatsError;
 pub use ks::{kolmogorov_sf, ks_uniform, smirnov_sf, KsResult};
 pub use multiple::{holm_bonferroni, sidak_adjusted_p, sidak_alpha, HolmResult};
+pub use normality::{pooled_skewness, CannotJudge, Judgeable, NormalityRule, Thresholds};
 pub use one_sample::{
     confidence_interval, equal_to_rounding, one_sample_t_test, OneSampleResult, ROUNDING_TOLERANCE,
 };
-pub use power::{power, samples_to_detect};
+pub use power::{
+    achieved_power, detectable_shift, power, resolution, samples_for_power, samples_to_detect,
+};
 pub use tail::{NoTailFit, TailFit, TailSketch, HEAVY_TAIL_K};
 pub use welch::{welch_satterthwaite_dof, welch_t_test, WelchResult};

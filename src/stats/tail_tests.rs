@@ -266,10 +266,18 @@ fn cases() -> Vec<Case> {
 #[test]
 #[ignore]
 fn calibration() {
-    let thresholds = [0.5, 0.6, 0.7, 0.8];
+    let thresholds = [0.45, 0.5, 0.55, 0.6, 0.7];
+    let mut all = cases();
+    all.push((
+        "lognormal σ=1.5",
+        Box::new(|r: &mut Pcg64| lognormal(r).powf(1.5)),
+        false,
+    ));
+    all.push(("Pareto a=2.5", Box::new(pareto(2.5)), false));
+    all.push(("Pareto a=2", Box::new(pareto(2.0)), true));
     for n in [4096usize, 65_536] {
-        for (name, draw, _) in cases() {
-            let seeds = 200;
+        for (name, draw, _) in all.iter() {
+            let seeds = 1000;
             let (flags, ks) = flag_rates(n, 1024, seeds, &*draw, &thresholds);
             let q = |p: f64| ks[((p * seeds as f64) as usize).min(ks.len() - 1)];
             println!(
