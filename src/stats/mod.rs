@@ -12,6 +12,7 @@
 //!   with the Stephens-corrected limit for large n at moderate p.
 
 pub mod accumulator;
+pub mod binomial;
 pub mod chi2;
 pub mod convergence;
 pub mod dist;
@@ -32,6 +33,7 @@ mod tail_tests;
 pub mod welch;
 
 pub use accumulator::Accumulator;
+pub use binomial::clopper_pearson;
 pub use chi2::{chi2_test, Chi2Cell, Chi2Config, Chi2Domain, Chi2Error, Chi2Report};
 pub use convergence::{efficiency, loglog_slope, time_to_target, Projection, SlopeFit};
 pub use dist::{

@@ -285,7 +285,7 @@ impl Thresholds {
             skewness.abs()
         };
         let needed = (self.skew_factor * g).powi(2);
-        if !((count as f64) >= needed) {
+        if needed.is_nan() || (count as f64) < needed {
             return Judgeable::CannotJudge(CannotJudge::Skewed {
                 skewness: g,
                 count,

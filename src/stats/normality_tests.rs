@@ -16,7 +16,7 @@ fn thresholds_match_scipy() {
     for (alpha, want) in [
         (0.05, 11.445_759_300_776_88),
         (1e-4, 461.466_902_448_763_96),
-        (1e-4 / 16_384.0, 4670.277_629_375_184),
+        (1e-4 / 16_384.0, 4_670.277_629_375_184),
     ] {
         let c = rule.min_samples(1.0, alpha).unwrap();
         assert!((c - want).abs() < 1e-9 * want, "{alpha}: {c} vs {want}");
@@ -30,8 +30,8 @@ fn thresholds_match_scipy() {
     // scipy: (gamma.sf(m + z√m, m) + gamma.cdf(m − z√m, m))/α at α = 1e-4.
     let z = normal_isf(0.5e-4).unwrap();
     for (m, want) in [
-        (100u64, 2.280_499_106_096_884_9),
-        (280, 1.464_478_276_381_768_1),
+        (100u64, 2.280_499_106_096_885),
+        (280, 1.464_478_276_381_768),
         (1000, 1.130_927_141_914_452_6),
     ] {
         let r = NormalityRule::contribution_level_ratio(m, z, 1e-4);

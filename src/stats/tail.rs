@@ -39,15 +39,34 @@ pub const MIN_FIT_SAMPLES: u64 = 100;
 /// The fewest distinct strictly positive exceedances a tail fit accepts.
 pub const MIN_EXCEEDANCES: usize = 10;
 
-/// The flag rule: a measurement is diagnosed heavy-tailed when the fitted shape exceeds
-/// `HEAVY_TAIL_K`.
+/// The flag rule: a measurement is diagnosed heavy-tailed (variance likely infinite, the
+/// t interval not valid) when its fitted shape `k̂ > HEAVY_TAIL_K = 1/2`, PSIS' boundary.
 ///
-/// Calibration (`stats::tail_tests`, `K = 1024`, 200 seeds each; reproduced by
-/// `cargo test --release --lib stats::tail_tests::calibration -- --ignored --nocapture`):
-/// see the report in the module's test file; at this threshold the well-behaved set
-/// (uniform, exponential, log-normal σ = 1, 90 % zeros + exponential) is flagged at most
-/// at the rates stated there, and Pareto with `a ∈ {1.5, 1.8}` as stated there.
-pub const HEAVY_TAIL_K: f64 = 0.7;
+/// Calibration, `K = 1024`, 1000 seeds each, flag counts (Clopper–Pearson 95 %):
+///
+/// | data (true k)              | N = 4096 | N = 65 536 |
+/// |----------------------------|----------|------------|
+/// | uniform (−1)               | 0 [0, 0.37 %] | 0 [0, 0.37 %] |
+/// | exponential (0)            | 0 | 0 |
+/// | log-normal σ = 1 (0; k̂ ≈ 0.25) | 3 [0.06 %, 0.9 %] | 0 |
+/// | 90 % zeros + exponential (0) | 0 | 0 |
+/// | Pareto a = 1.8 (0.556)     | 712 [68 %, 74 %] | 839 [81 %, 86 %] |
+/// | Pareto a = 1.5 (0.667)     | 920 [90 %, 93 %] | 999 |
+/// | Pareto a = 2 (0.5, log-divergent variance) | 505 | 505 |
+/// | Pareto a = 2.5 (0.4, finite) | 128 | 23 |
+/// | log-normal σ = 1.5 (0; k̂ ≈ 0.4) | 270 | 10 |
+///
+/// Reproduce with `cargo test --release --lib stats::tail_tests::calibration -- --ignored
+/// --nocapture` (≈ 1 min; it also prints thresholds 0.45 … 0.7). With a fixed threshold
+/// the flag rate tends to 1 for every k > 1/2 and to 0 for every k < 1/2 as N grows (the
+/// s.e. of k̂ is (1 + k)/√M, M ≈ 3√N); the price is that the boundary case k = 1/2 — the
+/// log-divergent second moment `∫ds/s²` near a shared edge, typical of renderers — is
+/// flagged about half the time at any N, and tails just below 1/2 or pre-asymptotically
+/// heavy (log-normal σ = 1.5) are flagged often at small N. A margin (0.55: log-normal
+/// σ = 1 at 1 in 1000, Pareto 1.8 at 52 %) trades detection near 1/2 for fewer flags;
+/// since a flag only makes the verdict inconclusive, the boundary itself is used. Pair
+/// it with the replicas' variance check (`stats::replicas`) for k ≈ 1/2.
+pub const HEAVY_TAIL_K: f64 = 0.5;
 
 /// A value ordered by `f64::total_cmp`, for the heap.
 #[derive(Clone, Copy, Debug)]

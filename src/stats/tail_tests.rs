@@ -278,7 +278,7 @@ fn calibration() {
     for n in [4096usize, 65_536] {
         for (name, draw, _) in all.iter() {
             let seeds = 1000;
-            let (flags, ks) = flag_rates(n, 1024, seeds, &*draw, &thresholds);
+            let (flags, ks) = flag_rates(n, 1024, seeds, draw.as_ref(), &thresholds);
             let q = |p: f64| ks[((p * seeds as f64) as usize).min(ks.len() - 1)];
             println!(
                 "N={n:6} {name:16} k̂ median {:.3} [5%,95%] [{:.3}, {:.3}] flags>{thresholds:?}: {flags:?} of {seeds}",
@@ -289,4 +289,21 @@ fn calibration() {
         }
     }
     let _ = HEAVY_TAIL_K;
+}
+
+/// The short calibration run by default: 100 seeds at N = 4096, K = 1024 (a subset of the
+/// table in [`HEAVY_TAIL_K`]'s documentation).
+#[test]
+fn flags_infinite_variance_and_not_finite_variance() {
+    for (name, draw, heavy) in cases() {
+        let (flags, _) = flag_rates(4096, 1024, 100, draw.as_ref(), &[HEAVY_TAIL_K]);
+        println!("{name}: {} of 100 flagged", flags[0]);
+        if heavy {
+            // Pareto a = 1.8 (k = 0.556) and 1.5 (k = 0.667): 71 % and 92 % over 1000 seeds.
+            assert!(flags[0] >= 55, "{name}: {}", flags[0]);
+        } else {
+            // Well-behaved: at most 3 in 1000 over 1000 seeds.
+            assert!(flags[0] <= 1, "{name}: {}", flags[0]);
+        }
+    }
 }
