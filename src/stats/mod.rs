@@ -26,6 +26,9 @@ pub mod normality;
 mod normality_tests;
 pub mod one_sample;
 pub mod power;
+pub mod replicas;
+#[cfg(test)]
+mod replicas_tests;
 pub mod student_t;
 pub mod tail;
 #[cfg(test)]
@@ -51,5 +54,6 @@ pub use one_sample::{
 pub use power::{
     achieved_power, detectable_shift, power, resolution, samples_for_power, samples_to_detect,
 };
+pub use replicas::{replica_variances_agree, ReplicaVariances};
 pub use tail::{NoTailFit, TailFit, TailSketch, HEAVY_TAIL_K};
 pub use welch::{welch_satterthwaite_dof, welch_t_test, WelchResult};

@@ -64,8 +64,9 @@ pub const MIN_EXCEEDANCES: usize = 10;
 /// flagged about half the time at any N, and tails just below 1/2 or pre-asymptotically
 /// heavy (log-normal σ = 1.5) are flagged often at small N. A margin (0.55: log-normal
 /// σ = 1 at 1 in 1000, Pareto 1.8 at 52 %) trades detection near 1/2 for fewer flags;
-/// since a flag only makes the verdict inconclusive, the boundary itself is used. Pair
-/// it with the replicas' variance check (`stats::replicas`) for k ≈ 1/2.
+/// since a flag only makes the verdict inconclusive, the boundary itself is used. (The
+/// replicas' variance check, `stats::replicas`, does not help here: its kurtosis
+/// correction absorbs a heavy tail.)
 pub const HEAVY_TAIL_K: f64 = 0.5;
 
 /// A value ordered by `f64::total_cmp`, for the heap.
