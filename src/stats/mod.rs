@@ -46,7 +46,10 @@ pub use dist::{
 };
 pub use error::StatsError;
 pub use ks::{kolmogorov_sf, ks_uniform, smirnov_sf, KsResult};
-pub use multiple::{holm_bonferroni, sidak_adjusted_p, sidak_alpha, HolmResult};
+pub use multiple::{
+    correct, family_p_value, family_wise_rate, holm_bonferroni, sidak_adjusted_p, sidak_alpha,
+    Corrected, Correction, HolmResult,
+};
 pub use normality::{pooled_skewness, CannotJudge, Judgeable, NormalityRule, Thresholds};
 pub use one_sample::{
     confidence_interval, equal_to_rounding, one_sample_t_test, OneSampleResult, ROUNDING_TOLERANCE,
