@@ -1,0 +1,123 @@
+//! Flag rates of the heavy-tail diagnostic (`stats::TailSketch`, k̂ > 1/2) on real
+//! estimators: the furnace box's known infinite-variance pairs (next-event estimation by
+//! area and by solid angle on a radiance meter; light tracing with connections onto a
+//! wall) against finite-variance ones, with the plain t test's false-FAIL rate before and
+//! after making flagged runs inconclusive.
+//!
+//! `cargo run --release --example tail_calibration -- [SEEDS] [N]` (defaults 100, 4096).
+
+use furnace::estimators::{BySolidAngle, Estimator, ParticleTracer, PathTracer, Splats};
+use furnace::scene::named::{furnace_box, AnalyticScene};
+use furnace::scene::PrimitiveId;
+use furnace::sensors::{IrradianceMeter, RadianceMeter, Sensor};
+use furnace::stats::{clopper_pearson, one_sample_t_test, Accumulator, TailSketch};
+use glam::DVec3;
+use rand::SeedableRng;
+use rand_pcg::Pcg64;
+use std::f64::consts::PI;
+
+fn main() {
+    let args: Vec<u64> = std::env::args()
+        .skip(1)
+        .filter_map(|a| a.parse().ok())
+        .collect();
+    let seeds = args.first().copied().unwrap_or(100);
+    let n = args.get(1).copied().unwrap_or(4096);
+    let f = furnace_box(DVec3::new(1.0, 1.5, 2.0), 1.0, 0.4).expect("furnace box");
+    let scene = f.scene();
+    let l = f.equilibrium_radiance();
+    let wall = (0..scene.primitives().len())
+        .map(PrimitiveId)
+        .find(|&id| {
+            let p = scene.surface_point(id, DVec3::new(0.0, 0.75, 1.0));
+            p.point.x.abs() < 1e-12 && p.normal.x > 0.5
+        })
+        .expect("wall x = 0");
+    let meter = RadianceMeter::new(DVec3::new(0.3, 0.5, 1.2), DVec3::new(1.0, -1.0, 0.5))
+        .expect("radiance meter");
+    let irradiance = IrradianceMeter::whole(scene, wall).expect("irradiance meter");
+    let cases: Vec<(&str, Box<dyn Estimator>, &dyn Sensor, f64, bool)> = vec![
+        (
+            "PT nee, radiance",
+            Box::new(PathTracer::nee()),
+            &meter,
+            l,
+            true,
+        ),
+        (
+            "PT nee-sa, radiance",
+            Box::new(PathTracer::nee().with_emitter_sampling(BySolidAngle)),
+            &meter,
+            l,
+            true,
+        ),
+        (
+            "LT connect, wall",
+            Box::new(ParticleTracer::connect()),
+            &irradiance,
+            PI * l,
+            true,
+        ),
+        (
+            "PT bsdf, radiance",
+            Box::new(PathTracer::bsdf()),
+            &meter,
+            l,
+            false,
+        ),
+        (
+            "PT mis-power, radiance",
+            Box::new(PathTracer::mis_power()),
+            &meter,
+            l,
+            false,
+        ),
+        (
+            "PT bsdf, wall",
+            Box::new(PathTracer::bsdf()),
+            &irradiance,
+            PI * l,
+            false,
+        ),
+    ];
+    println!("{seeds} seeds × N = {n}, K = 1024, flag k̂ > 1/2, t test at α = 1e-4");
+    for (name, e, sensor, expected, heavy) in cases {
+        if !e.applies(scene, sensor).applies() {
+            println!("{name}: not applicable");
+            continue;
+        }
+        let (mut flags, mut fails, mut fails_unflagged) = (0u64, 0u64, 0u64);
+        let mut ks = Vec::new();
+        for seed in 0..seeds {
+            let mut rng = Pcg64::seed_from_u64(0x7a11_0000 + seed);
+            let mut sketch = TailSketch::new(1024).expect("capacity");
+            let mut acc = Accumulator::new();
+            for _ in 0..n {
+                let mut s = Splats::new(sensor.measurements(), e.terms());
+                s.begin();
+                e.sample(scene, sensor, &mut rng, &mut s);
+                s.end();
+                let x = s.finish()[0].mean();
+                sketch.push(x);
+                acc.push(x);
+            }
+            let flagged = sketch.tail_fit().map(|t| t.heavy()).unwrap_or(false);
+            ks.push(sketch.tail_fit().map(|t| t.k).unwrap_or(f64::NAN));
+            let fail = !one_sample_t_test(&acc, expected, 1e-4)
+                .expect("t test")
+                .passed;
+            flags += u64::from(flagged);
+            fails += u64::from(fail);
+            fails_unflagged += u64::from(fail && !flagged);
+        }
+        ks.sort_by(f64::total_cmp);
+        let (lo, hi) = clopper_pearson(flags, seeds, 0.95).expect("interval");
+        println!(
+            "{name:24} ({}) flagged {flags}/{seeds} [{:.3}, {:.3}], k̂ median {:.3}; t FAIL {fails} before, {fails_unflagged} after",
+            if heavy { "infinite variance" } else { "finite" },
+            lo,
+            hi,
+            ks[ks.len() / 2]
+        );
+    }
+}
