@@ -16,6 +16,9 @@ use rand::SeedableRng;
 use rand_pcg::Pcg64;
 use std::f64::consts::PI;
 
+/// A case: name, estimator, sensor, expected value, whether its variance is infinite.
+type Case<'a> = (&'a str, Box<dyn Estimator>, &'a dyn Sensor, f64, bool);
+
 fn main() {
     let args: Vec<u64> = std::env::args()
         .skip(1)
@@ -36,7 +39,7 @@ fn main() {
     let meter = RadianceMeter::new(DVec3::new(0.3, 0.5, 1.2), DVec3::new(1.0, -1.0, 0.5))
         .expect("radiance meter");
     let irradiance = IrradianceMeter::whole(scene, wall).expect("irradiance meter");
-    let cases: Vec<(&str, Box<dyn Estimator>, &dyn Sensor, f64, bool)> = vec![
+    let cases: Vec<Case> = vec![
         (
             "PT nee, radiance",
             Box::new(PathTracer::nee()),

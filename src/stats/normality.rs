@@ -24,6 +24,27 @@
 //!   so `N ≥ ln(1/δ)/ε` equal samples show a zero-variance estimator with error ≤ δ. We take
 //!   δ = α and ε = 1e-3 (`N ≥ 9211` at α = 1e-4): fewer equal samples cannot be judged.
 //!
+//! Exact check of the contribution model (scipy, two-sided level over nominal for `m`
+//! exponential contributions, known variance): at α = 1e-4, m = 30: 5.1, 100: 2.3,
+//! 500: 1.26, 1000: 1.13; at α = 6.1e-9, m = 1000: 3.1, 5000: 1.38. The heavier (upper)
+//! tail alone is 10× nominal at m = 30, α = 1e-4: a mean of few contributions is far from
+//! normal at the levels the gates use.
+//!
+//! Calibration (`stats::normality_tests`; `cargo test --release --lib
+//! stats::normality_tests::calibration -- --ignored --nocapture`, ≈ 100 s):
+//! * skewed camera (16 384 pixels × 256 samples, 0 w.p. 0.9, else Exp(1), 1 % of those ×100;
+//!   skewness ≈ 22), Holm at family-wise 1e-4, 200 seeds: plain t FAILs 200/200 correct
+//!   runs; with the rule 0/200 (95 % interval [0, 1.8 %]), every pixel "cannot judge"
+//!   (with skewness 22, n ≥ 4670·22² ≈ 2.3e6 per pixel);
+//! * well-behaved camera (samples 0.9 + 0.2 U), 200 seeds: 0/200 FAILs, 0.94 % of pixels
+//!   not judged (their own |g₁| exceeds the bound 0.234 by noise); with a planted 5 %
+//!   bias every rule FAILs 200/200;
+//! * tiny-budget furnace (16 samples, 1.875 w.p. 0.9), 100 000 seeds at α = 1e-4: plain
+//!   t / zero-variance rule FAILs 27 144 (27 %); the rule 0 ([0, 3.7e-5]), all "cannot
+//!   judge";
+//! * exponential samples, N = 20 000, α = 1e-4, 1000 seeds: correct 0 FAILs under both;
+//!   5 % bias 997/1000 under both (the rule judges every run).
+//!
 //! Which skewness to pass: a sample that missed the rare large values underestimates its
 //! own skewness (that is how a skewed pixel fails), so pass the larger of the
 //! measurement's own `|g₁|` (over all replicas merged) and [`pooled_skewness`] of its
