@@ -4,7 +4,9 @@
 //! wall) against finite-variance ones, with the plain t test's false-FAIL rate before and
 //! after making flagged runs inconclusive.
 //!
-//! `cargo run --release --example tail_calibration -- [SEEDS] [N]` (defaults 100, 4096).
+//! `cargo run --release --example tail_calibration -- [SEEDS] [N] [K]` (defaults 100,
+//! 4096, 1024);
+//! with `TAIL_TOP=1` it prints the largest values and the fit of seed 0.
 
 use furnace::estimators::{BySolidAngle, Estimator, ParticleTracer, PathTracer, Splats};
 use furnace::scene::named::{furnace_box, AnalyticScene};
@@ -26,6 +28,7 @@ fn main() {
         .collect();
     let seeds = args.first().copied().unwrap_or(100);
     let n = args.get(1).copied().unwrap_or(4096);
+    let capacity = args.get(2).copied().unwrap_or(1024) as usize;
     let f = furnace_box(DVec3::new(1.0, 1.5, 2.0), 1.0, 0.4).expect("furnace box");
     let scene = f.scene();
     let l = f.equilibrium_radiance();
@@ -83,17 +86,18 @@ fn main() {
             false,
         ),
     ];
-    println!("{seeds} seeds × N = {n}, K = 1024, flag k̂ > 1/2, t test at α = 1e-4");
+    println!("{seeds} seeds × N = {n}, K = {capacity}, flag k̂ > 1/2, t test at α = 1e-4");
     for (name, e, sensor, expected, heavy) in cases {
         if !e.applies(scene, sensor).applies() {
             println!("{name}: not applicable");
             continue;
         }
         let (mut flags, mut fails, mut fails_unflagged) = (0u64, 0u64, 0u64);
+        let mut quarter_flags = 0u64;
         let mut ks = Vec::new();
         for seed in 0..seeds {
             let mut rng = Pcg64::seed_from_u64(0x7a11_0000 + seed);
-            let mut sketch = TailSketch::new(1024).expect("capacity");
+            let mut sketch = TailSketch::new(capacity).expect("capacity");
             let mut acc = Accumulator::new();
             for _ in 0..n {
                 let mut s = Splats::new(sensor.measurements(), e.terms());
@@ -104,7 +108,21 @@ fn main() {
                 sketch.push(x);
                 acc.push(x);
             }
+            if seed == 0 && std::env::var_os("TAIL_TOP").is_some() {
+                let top = sketch.largest();
+                println!(
+                    "  {name}, seed 0: largest {:?}, M-th {:?}, fit {:?}",
+                    &top[..8],
+                    top.get(sketch.tail_len()),
+                    sketch.tail_fit()
+                );
+            }
             let flagged = sketch.tail_fit().map(|t| t.heavy()).unwrap_or(false);
+            quarter_flags += u64::from(
+                sketch
+                    .tail_fit_at(sketch.tail_len() / 4)
+                    .is_ok_and(|t| t.heavy()),
+            );
             ks.push(sketch.tail_fit().map(|t| t.k).unwrap_or(f64::NAN));
             let fail = !one_sample_t_test(&acc, expected, 1e-4)
                 .expect("t test")
@@ -116,7 +134,7 @@ fn main() {
         ks.sort_by(f64::total_cmp);
         let (lo, hi) = clopper_pearson(flags, seeds, 0.95).expect("interval");
         println!(
-            "{name:24} ({}) flagged {flags}/{seeds} [{:.3}, {:.3}], k̂ median {:.3}; t FAIL {fails} before, {fails_unflagged} after",
+            "{name:24} ({}) flagged {flags}/{seeds} [{:.3}, {:.3}], k̂ median {:.3}; t FAIL {fails} before, {fails_unflagged} after; flagged at M/4 {quarter_flags}",
             if heavy { "infinite variance" } else { "finite" },
             lo,
             hi,

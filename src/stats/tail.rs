@@ -251,15 +251,24 @@ impl TailSketch {
     }
 
     /// The generalized Pareto fit to the exceedances over the `(M+1)`-th largest value,
-    /// or why there is none.
+    /// `M` = [`tail_len`](Self::tail_len), or why there is none.
     pub fn tail_fit(&self) -> Result<TailFit, NoTailFit> {
+        self.tail_fit_at(self.tail_len())
+    }
+
+    /// The fit to the `m` largest values' exceedances over the `(m+1)`-th (an experiment's
+    /// hook: the flag rule of [`HEAVY_TAIL_K`] is calibrated for `m` = `tail_len()` only).
+    /// `m` is clamped to `[MIN_EXCEEDANCES, min(K, N) − 1]`.
+    pub fn tail_fit_at(&self, m: usize) -> Result<TailFit, NoTailFit> {
         if self.count < MIN_FIT_SAMPLES {
             return Err(NoTailFit::TooFewSamples {
                 count: self.count,
                 needed: MIN_FIT_SAMPLES,
             });
         }
-        let m = self.tail_len();
+        let m = m
+            .max(MIN_EXCEEDANCES)
+            .min(self.capacity.min(self.count as usize) - 1);
         let top = self.largest();
         let threshold = top[m];
         let mut y: Vec<f64> = top[..m]

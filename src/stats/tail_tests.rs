@@ -307,3 +307,33 @@ fn flags_infinite_variance_and_not_finite_variance() {
         }
     }
 }
+
+/// An experiment, not the rule: flag rates of k̂ > 1/2 at the tail length `M/4` beside
+/// `M`, and of either (`cargo test --release --lib stats::tail_tests::two_looks --
+/// --ignored --nocapture`).
+#[test]
+#[ignore]
+fn two_looks() {
+    let mut all = cases();
+    all.push((
+        "lognormal σ=1.5",
+        Box::new(|r: &mut Pcg64| lognormal(r).powf(1.5)),
+        false,
+    ));
+    all.push(("Pareto a=2", Box::new(pareto(2.0)), true));
+    for n in [4096usize, 65_536] {
+        for (name, draw, _) in all.iter() {
+            let seeds = 1000u64;
+            let (mut at_m, mut at_quarter, mut either) = (0, 0, 0);
+            for seed in 0..seeds {
+                let s = sketch_of(n, 1024, 1000 + seed, draw.as_ref());
+                let a = s.tail_fit().is_ok_and(|f| f.heavy());
+                let b = s.tail_fit_at(s.tail_len() / 4).is_ok_and(|f| f.heavy());
+                at_m += u64::from(a);
+                at_quarter += u64::from(b);
+                either += u64::from(a || b);
+            }
+            println!("N={n:6} {name:16} flags of {seeds}: at M {at_m}, at M/4 {at_quarter}, either {either}");
+        }
+    }
+}
