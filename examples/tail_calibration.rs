@@ -120,8 +120,8 @@ fn main() {
             let flagged = sketch.tail_fit().map(|t| t.heavy()).unwrap_or(false);
             quarter_flags += u64::from(
                 sketch
-                    .tail_fit_at(sketch.tail_len() / 4)
-                    .is_ok_and(|t| t.heavy()),
+                    .tail_fit_at(64.min(sketch.tail_len()))
+                    .is_ok_and(|t| t.k - 2.0 * t.std_error > 0.5),
             );
             ks.push(sketch.tail_fit().map(|t| t.k).unwrap_or(f64::NAN));
             let fail = !one_sample_t_test(&acc, expected, 1e-4)
@@ -134,7 +134,7 @@ fn main() {
         ks.sort_by(f64::total_cmp);
         let (lo, hi) = clopper_pearson(flags, seeds, 0.95).expect("interval");
         println!(
-            "{name:24} ({}) flagged {flags}/{seeds} [{:.3}, {:.3}], k̂ median {:.3}; t FAIL {fails} before, {fails_unflagged} after; flagged at M/4 {quarter_flags}",
+            "{name:24} ({}) flagged {flags}/{seeds} [{:.3}, {:.3}], k̂ median {:.3}; t FAIL {fails} before, {fails_unflagged} after; k̂(64) − 2 s.e. > 1/2: {quarter_flags}",
             if heavy { "infinite variance" } else { "finite" },
             lo,
             hi,

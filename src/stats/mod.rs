@@ -58,5 +58,5 @@ pub use power::{
     achieved_power, detectable_shift, power, resolution, samples_for_power, samples_to_detect,
 };
 pub use replicas::{replica_variances_agree, ReplicaVariances};
-pub use tail::{NoTailFit, TailFit, TailSketch, HEAVY_TAIL_K};
+pub use tail::{NoTailFit, TailDiagnosis, TailFit, TailSketch, DEEP_TAIL_LEN, HEAVY_TAIL_K};
 pub use welch::{welch_satterthwaite_dof, welch_t_test, WelchResult};

@@ -21,7 +21,8 @@
 //! shift of the data (Hill's `(1/M) Σ ln(X₍ᵢ₎/X₍M+1₎)` is not, and needs positive values),
 //! and it is what PSIS calibrated its `1/2` and `0.7` thresholds on.
 //!
-//! The flag rule and its calibration are in [`HEAVY_TAIL_K`].
+//! The flag rule and its calibration are in [`HEAVY_TAIL_K`] and [`DEEP_TAIL_LEN`]; use
+//! [`TailSketch::diagnose`].
 
 use super::error::{sig, StatsError};
 use serde::{Deserialize, Serialize};
@@ -68,6 +69,18 @@ pub const MIN_EXCEEDANCES: usize = 10;
 /// replicas' variance check, `stats::replicas`, does not help here: its kurtosis
 /// correction absorbs a heavy tail.)
 pub const HEAVY_TAIL_K: f64 = 0.5;
+
+/// The deep look of [`TailSketch::diagnose`]: the fit to the 64 largest values, flagged
+/// when `k̂₆₄ − 2·s.e. > 1/2` (one-sided, z = 2).
+///
+/// Why: a renderer's infinite-variance component can be rare. Next-event estimation by
+/// area in the furnace box (`examples/tail_calibration.rs`) has its heavy part in about
+/// the top 0.1 % of samples; PSIS' `M = 3√N` (1.2 % at N = 65 536) fits the light bulk
+/// below it (k̂ median 0.18, flagged 0/100), while the top 64 are flagged 65/100. The
+/// 2-s.e. margin keeps the second look from adding false flags: on the synthetic set of
+/// [`HEAVY_TAIL_K`] it flagged 0 of 1000 of every finite-variance case at N = 4096 and
+/// 65 536 (`stats::tail_tests::two_looks`).
+pub const DEEP_TAIL_LEN: usize = 64;
 
 /// A value ordered by `f64::total_cmp`, for the heap.
 #[derive(Clone, Copy, Debug)]
@@ -256,6 +269,27 @@ impl TailSketch {
         self.tail_fit_at(self.tail_len())
     }
 
+    /// The heavy-tail diagnosis: the fit at `M` (flag `k̂ > 1/2`, [`HEAVY_TAIL_K`]) and, when
+    /// `M > 64`, the deep look at the 64 largest (flag `k̂ − 2 s.e. > 1/2`,
+    /// [`DEEP_TAIL_LEN`]); heavy if either flags.
+    pub fn diagnose(&self) -> Result<TailDiagnosis, NoTailFit> {
+        let fit = self.tail_fit()?;
+        let deep = if fit.tail_len > DEEP_TAIL_LEN {
+            self.tail_fit_at(DEEP_TAIL_LEN).ok()
+        } else {
+            None
+        };
+        let deep_heavy = deep
+            .as_ref()
+            .is_some_and(|d| d.k - 2.0 * d.std_error > HEAVY_TAIL_K);
+        Ok(TailDiagnosis {
+            heavy: fit.heavy() || deep_heavy,
+            deep_heavy,
+            fit,
+            deep,
+        })
+    }
+
     /// The fit to the `m` largest values' exceedances over the `(m+1)`-th (an experiment's
     /// hook: the flag rule of [`HEAVY_TAIL_K`] is calibrated for `m` = `tail_len()` only).
     /// `m` is clamped to `[MIN_EXCEEDANCES, min(K, N) − 1]`.
@@ -391,6 +425,39 @@ impl fmt::Display for TailFit {
             )
         } else {
             write!(f, "no sign of infinite variance")
+        }
+    }
+}
+
+/// The outcome of [`TailSketch::diagnose`].
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct TailDiagnosis {
+    /// The fit at `M = min(K − 1, 3√N, N/5)`.
+    pub fit: TailFit,
+    /// The fit to the 64 largest values, when `M > 64` and it exists.
+    pub deep: Option<TailFit>,
+    /// The deep look flags (`k̂₆₄ − 2 s.e. > 1/2`).
+    pub deep_heavy: bool,
+    /// Either look flags: the variance is likely infinite, the interval not valid.
+    pub heavy: bool,
+}
+
+impl fmt::Display for TailDiagnosis {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match &self.deep {
+            Some(d) if self.deep_heavy && !self.fit.heavy() => write!(
+                f,
+                "the {} largest values have tail index k̂ ≈ {} ± {} (tail exponent ≈ {}), \
+                 significantly above 1/2: a rare infinite-variance component, the interval \
+                 is not valid (the {} largest give k̂ ≈ {})",
+                d.exceedances,
+                sig(d.k, 2),
+                sig(d.std_error, 1),
+                sig(1.0 / d.k, 2),
+                self.fit.exceedances,
+                sig(self.fit.k, 2)
+            ),
+            _ => write!(f, "{}", self.fit),
         }
     }
 }

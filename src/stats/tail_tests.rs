@@ -1,7 +1,7 @@
 //! [`TailSketch`]: exact merging, the Zhang–Stephens fit against an independent
 //! implementation, the reasons for no fit, and the calibration of the heavy-tail flag.
 
-use super::tail::{zhang_stephens, NoTailFit, TailSketch, HEAVY_TAIL_K};
+use super::tail::{zhang_stephens, NoTailFit, TailSketch, DEEP_TAIL_LEN, HEAVY_TAIL_K};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 
@@ -212,6 +212,43 @@ fn the_shape_of_a_pareto_tail_is_recovered() {
     );
 }
 
+/// A rare heavy component: exponential bulk, and w.p. 1e-3 a Pareto a = 1 value ×2 —
+/// like next-event estimation near an edge.
+fn rare_heavy(rng: &mut Pcg64) -> f64 {
+    if rng.random::<f64>() < 1e-3 {
+        2.0 * pareto(1.0)(rng)
+    } else {
+        exponential(rng)
+    }
+}
+
+#[test]
+fn the_deep_look_finds_a_rare_heavy_component() {
+    let (mut at_m, mut diagnosed) = (0, 0);
+    for seed in 0..50 {
+        let s = sketch_of(65_536, 1024, 2000 + seed, &rare_heavy);
+        let d = s.diagnose().unwrap();
+        at_m += u64::from(d.fit.heavy());
+        diagnosed += u64::from(d.heavy);
+        if d.deep_heavy && !d.fit.heavy() && seed < 50 {
+            assert!(
+                d.to_string().contains("a rare infinite-variance component"),
+                "{d}"
+            );
+            assert_eq!(d.deep.as_ref().unwrap().tail_len, DEEP_TAIL_LEN);
+        }
+    }
+    println!(
+        "rare heavy component, 50 seeds at N = 65536: flagged at M {at_m}, by diagnose {diagnosed}"
+    );
+    // Sibling: the PSIS-length fit alone misses most of them.
+    // Measured 0 and 27 of 50; the bounds leave room for a change of seeds.
+    assert!(
+        diagnosed >= 15 && at_m + 10 <= diagnosed,
+        "{at_m} {diagnosed}"
+    );
+}
+
 #[test]
 fn diagnosis_in_words() {
     let heavy = sketch_of(65_536, 1024, 9, &pareto(0.8)).tail_fit().unwrap();
@@ -297,7 +334,19 @@ fn calibration() {
 fn flags_infinite_variance_and_not_finite_variance() {
     for (name, draw, heavy) in cases() {
         let (flags, _) = flag_rates(4096, 1024, 100, draw.as_ref(), &[HEAVY_TAIL_K]);
-        println!("{name}: {} of 100 flagged", flags[0]);
+        let diagnosed = (0..100)
+            .filter(|s| {
+                sketch_of(4096, 1024, 1000 + s, draw.as_ref())
+                    .diagnose()
+                    .is_ok_and(|d| d.heavy)
+            })
+            .count();
+        println!(
+            "{name}: {} of 100 flagged at M, {diagnosed} by diagnose",
+            flags[0]
+        );
+        // The deep look adds no flag to these (1000 seeds: none).
+        assert_eq!(diagnosed as u64, flags[0], "{name}");
         if heavy {
             // Pareto a = 1.8 (k = 0.556) and 1.5 (k = 0.667): 71 % and 92 % over 1000 seeds.
             assert!(flags[0] >= 55, "{name}: {}", flags[0]);
@@ -328,12 +377,14 @@ fn two_looks() {
             for seed in 0..seeds {
                 let s = sketch_of(n, 1024, 1000 + seed, draw.as_ref());
                 let a = s.tail_fit().is_ok_and(|f| f.heavy());
-                let b = s.tail_fit_at(s.tail_len() / 4).is_ok_and(|f| f.heavy());
+                let b = s
+                    .tail_fit_at(64.min(s.tail_len()))
+                    .is_ok_and(|f| f.k - 2.0 * f.std_error > 0.5);
                 at_m += u64::from(a);
                 at_quarter += u64::from(b);
                 either += u64::from(a || b);
             }
-            println!("N={n:6} {name:16} flags of {seeds}: at M {at_m}, at M/4 {at_quarter}, either {either}");
+            println!("N={n:6} {name:16} flags of {seeds}: k̂(M) > 1/2 {at_m}, k̂(64) − 2 s.e. > 1/2 {at_quarter}, either {either}");
         }
     }
 }
