@@ -1,4 +1,4 @@
-//! Flag rates of the heavy-tail diagnostic (`stats::TailSketch`, k̂ > 1/2) on real
+//! Flag rates of the heavy-tail diagnostic (`stats::TailSketch::diagnose`) on real
 //! estimators: the furnace box's known infinite-variance pairs (next-event estimation by
 //! area and by solid angle on a radiance meter; light tracing with connections onto a
 //! wall) against finite-variance ones, with the plain t test's false-FAIL rate before and
@@ -86,14 +86,14 @@ fn main() {
             false,
         ),
     ];
-    println!("{seeds} seeds × N = {n}, K = {capacity}, flag k̂ > 1/2, t test at α = 1e-4");
+    println!("{seeds} seeds × N = {n}, K = {capacity}, TailSketch::diagnose, t test at α = 1e-4");
     for (name, e, sensor, expected, heavy) in cases {
         if !e.applies(scene, sensor).applies() {
             println!("{name}: not applicable");
             continue;
         }
         let (mut flags, mut fails, mut fails_unflagged) = (0u64, 0u64, 0u64);
-        let mut quarter_flags = 0u64;
+        let (mut at_m, mut deep, mut no_fit) = (0u64, 0u64, 0u64);
         let mut ks = Vec::new();
         for seed in 0..seeds {
             let mut rng = Pcg64::seed_from_u64(0x7a11_0000 + seed);
@@ -117,12 +117,11 @@ fn main() {
                     sketch.tail_fit()
                 );
             }
-            let flagged = sketch.tail_fit().map(|t| t.heavy()).unwrap_or(false);
-            quarter_flags += u64::from(
-                sketch
-                    .tail_fit_at(64.min(sketch.tail_len()))
-                    .is_ok_and(|t| t.k - 2.0 * t.std_error > 0.5),
-            );
+            let diagnosis = sketch.diagnose();
+            let flagged = diagnosis.as_ref().is_ok_and(|d| d.heavy);
+            at_m += u64::from(diagnosis.as_ref().is_ok_and(|d| d.fit.heavy()));
+            deep += u64::from(diagnosis.as_ref().is_ok_and(|d| d.deep_heavy));
+            no_fit += u64::from(diagnosis.is_err());
             ks.push(sketch.tail_fit().map(|t| t.k).unwrap_or(f64::NAN));
             let fail = !one_sample_t_test(&acc, expected, 1e-4)
                 .expect("t test")
@@ -134,7 +133,7 @@ fn main() {
         ks.sort_by(f64::total_cmp);
         let (lo, hi) = clopper_pearson(flags, seeds, 0.95).expect("interval");
         println!(
-            "{name:24} ({}) flagged {flags}/{seeds} [{:.3}, {:.3}], k̂ median {:.3}; t FAIL {fails} before, {fails_unflagged} after; k̂(64) − 2 s.e. > 1/2: {quarter_flags}",
+            "{name:24} ({}) diagnosed heavy {flags}/{seeds} [{:.3}, {:.3}] (k̂(M) > 1/2: {at_m}, deep look: {deep}, no fit: {no_fit}), k̂(M) median {:.3}; t FAIL {fails} before, {fails_unflagged} after",
             if heavy { "infinite variance" } else { "finite" },
             lo,
             hi,
