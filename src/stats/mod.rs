@@ -17,6 +17,7 @@ pub mod chi2;
 pub mod convergence;
 pub mod dist;
 pub mod error;
+pub mod gpd;
 pub mod ks;
 #[cfg(test)]
 mod moments_tests;
