@@ -18,6 +18,7 @@ pub mod convergence;
 pub mod dist;
 pub mod error;
 pub mod gpd;
+pub mod johnson;
 pub mod ks;
 #[cfg(test)]
 mod moments_tests;
@@ -46,6 +47,7 @@ pub use dist::{
     two_sided_t_p_value, DistError, CHI2_DOF_RANGE, T_SWITCH_DOF,
 };
 pub use error::StatsError;
+pub use johnson::{johnson_t_test, JohnsonT};
 pub use ks::{kolmogorov_sf, ks_uniform, smirnov_sf, KsResult};
 pub use multiple::{
     correct, family_p_value, family_wise_rate, holm_bonferroni, sidak_adjusted_p, sidak_alpha,
