@@ -64,7 +64,17 @@ pub const MIN_EXCEEDANCES: usize = 10;
 /// flagged about half the time at any N, and tails just below 1/2 or pre-asymptotically
 /// heavy (log-normal σ = 1.5) are flagged often at small N. A margin (0.55: log-normal
 /// σ = 1 at 1 in 1000, Pareto 1.8 at 52 %) trades detection near 1/2 for fewer flags;
-/// since a flag only makes the verdict inconclusive, the boundary itself is used. (The
+/// since a flag only makes the verdict inconclusive, the boundary itself is used.
+///
+/// On the furnace box's estimators with [`TailSketch::diagnose`] (`examples/
+/// tail_calibration.rs`, K = 1024; counts of seeds diagnosed heavy): area NEE on a
+/// radiance meter (infinite variance) 145/200 at N = 4096, 2/100 at 16 384, 65/100 at
+/// 65 536 (all by the deep look), 100/100 at 2²⁰ (the `M` fit, before the deep look
+/// existed); light tracing connected to a wall (infinite variance) 200/200, 99/100,
+/// 100/100; BSDF path tracing (radiance, wall) and MIS (finite) 0 of 200/100/100 each
+/// (BSDF sampling gives no fit at all: its values take few distinct values). NEE's
+/// infinite-variance component is rare (about the top 0.1 % of samples), so at N ≈ 16 384
+/// it is neither in the `M` fit's bulk nor numerous enough for the deep look. (The
 /// replicas' variance check, `stats::replicas`, does not help here: its kurtosis
 /// correction absorbs a heavy tail.)
 pub const HEAVY_TAIL_K: f64 = 0.5;
