@@ -247,3 +247,30 @@ fn shard_files_without_the_new_fields_still_read() {
     let back: Accumulator = serde_json::from_str(&serde_json::to_string(&full).unwrap()).unwrap();
     assert_eq!(back, full);
 }
+
+/// Per-sample cost of the push, old (two moments) and new (four moments and the non-zero
+/// count): `cargo test --release --lib stats::moments_tests::push_cost -- --ignored
+/// --nocapture`. Prints; a timing is not asserted on a shared machine.
+#[test]
+#[ignore]
+fn push_cost() {
+    let xs = pixel_values(1 << 20, 12);
+    let reps = 50;
+    let t = std::time::Instant::now();
+    let mut old = Old::default();
+    for _ in 0..reps {
+        xs.iter().for_each(|&x| old.push(std::hint::black_box(x)));
+    }
+    let old_ns = t.elapsed().as_secs_f64() * 1e9 / (reps * xs.len()) as f64;
+    let t = std::time::Instant::now();
+    let mut new = Accumulator::new();
+    for _ in 0..reps {
+        xs.iter().for_each(|&x| new.push(std::hint::black_box(x)));
+    }
+    let new_ns = t.elapsed().as_secs_f64() * 1e9 / (reps * xs.len()) as f64;
+    println!(
+        "push: old {old_ns:.2} ns, new {new_ns:.2} ns ({} {})",
+        old.mean,
+        new.mean()
+    );
+}
