@@ -33,9 +33,9 @@
 //! Calibration (`stats::normality_tests`; `cargo test --release --lib
 //! stats::normality_tests::calibration -- --ignored --nocapture`, ≈ 100 s):
 //! * skewed camera (16 384 pixels × 256 samples, 0 w.p. 0.9, else Exp(1), 1 % of those ×100;
-//!   skewness ≈ 22), Holm at family-wise 1e-4, 200 seeds: plain t FAILs 200/200 correct
+//!   skewness ≈ 66), Holm at family-wise 1e-4, 200 seeds: plain t FAILs 200/200 correct
 //!   runs; with the rule 0/200 (95 % interval [0, 1.8 %]), every pixel "cannot judge"
-//!   (with skewness 22, n ≥ 4670·22² ≈ 2.3e6 per pixel);
+//!   (with skewness 66, n ≥ 4670·66² ≈ 2e7 per pixel);
 //! * well-behaved camera (samples 0.9 + 0.2 U), 200 seeds: 0/200 FAILs, 0.94 % of pixels
 //!   not judged (their own |g₁| exceeds the bound 0.234 by noise); with a planted 5 %
 //!   bias every rule FAILs 200/200;

@@ -159,6 +159,8 @@ struct CameraTally {
     cannot: [u64; 2],
     runs: u64,
     pixels: u64,
+    /// The pooled skewness of the last run.
+    pooled: f64,
 }
 
 /// One camera of `pixels` pixels × `n` samples per run over `seeds` runs, judged with Holm
@@ -178,11 +180,13 @@ fn camera(
         cannot: [0; 2],
         runs: seeds,
         pixels: pixels as u64,
+        pooled: f64::NAN,
     };
     for seed in 0..seeds {
         let mut rng = Pcg64::seed_from_u64(0xca3e_0000 + seed);
         let accs: Vec<Accumulator> = (0..pixels).map(|_| pixel(&mut rng)).collect();
         let pooled = pooled_skewness(&accs);
+        tally.pooled = pooled;
         // Holm rejects some pixel of a family of m iff its smallest p ≤ α/m, i.e. iff some
         // |t| ≥ t_{1−α/(2m)}; the family is the pixels a rule judges.
         let holm_fails = |judged: &[&Accumulator]| -> bool {
@@ -218,7 +222,7 @@ fn camera(
 }
 
 fn firefly_camera(seeds: u64) -> CameraTally {
-    // p = 0.1, q = 0.01, L = 100: mean p((1 − q) + qL) = 0.199, skewness ≈ 22.
+    // p = 0.1, q = 0.01, L = 100: mean p((1 − q) + qL) = 0.199, skewness ≈ 66 (E X² = 20.2, E X³ = 6000.6).
     camera(seeds, 16_384, 1e-4, 0.199, &|r| {
         firefly_pixel(r, 256, 0.1, 0.01, 100.0)
     })
@@ -227,14 +231,15 @@ fn firefly_camera(seeds: u64) -> CameraTally {
 fn print(name: &str, t: &CameraTally) {
     println!(
         "{name}: runs with a FAIL of {} — plain t {}, own-skewness rule {}, pooled rule {}; \
-         pixels not judged of {} — own {}, pooled {}",
+         pixels not judged of {} — own {}, pooled {}; pooled skewness {:.1}",
         t.runs,
         t.fails[0],
         t.fails[1],
         t.fails[2],
         t.runs * t.pixels,
         t.cannot[0],
-        t.cannot[1]
+        t.cannot[1],
+        t.pooled
     );
 }
 
