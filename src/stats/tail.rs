@@ -66,6 +66,11 @@ pub const MIN_EXCEEDANCES: usize = 10;
 /// σ = 1 at 1 in 1000, Pareto 1.8 at 52 %) trades detection near 1/2 for fewer flags;
 /// since a flag only makes the verdict inconclusive, the boundary itself is used.
 ///
+/// Capacity: keep `K ≥ 256`. With `K = 64` (M = 63) log-normal σ = 1 is diagnosed heavy in
+/// 17/500 (N = 4096) and 15/500 (N = 65 536) seeds; with `K = 256`, 2/500 and 0/500, Pareto
+/// a = 1.8 363/500 and 356/500 (`stats::tail_tests::capacity_choice`). 256 values cost
+/// 2 KiB per measurement (32 MiB for a 128 × 128 camera).
+///
 /// On the furnace box's estimators with [`TailSketch::diagnose`] (`examples/
 /// tail_calibration.rs`, K = 1024; counts of seeds diagnosed heavy): area NEE on a
 /// radiance meter (infinite variance) 145/200 at N = 4096, 2/100 at 16 384, 65/100 at

@@ -388,3 +388,26 @@ fn two_looks() {
         }
     }
 }
+
+/// Flag rates of `diagnose` for smaller capacities (a camera cannot afford K = 1024 per
+/// pixel): `cargo test --release --lib stats::tail_tests::capacity_choice -- --ignored
+/// --nocapture`.
+#[test]
+#[ignore]
+fn capacity_choice() {
+    for capacity in [64usize, 256] {
+        for n in [4096usize, 65_536] {
+            for (name, draw, _) in cases() {
+                let seeds = 500u64;
+                let flags = (0..seeds)
+                    .filter(|&s| {
+                        sketch_of(n, capacity, 1000 + s, draw.as_ref())
+                            .diagnose()
+                            .is_ok_and(|d| d.heavy)
+                    })
+                    .count();
+                println!("K={capacity:4} N={n:6} {name:16} diagnosed heavy {flags} of {seeds}");
+            }
+        }
+    }
+}
