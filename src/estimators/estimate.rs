@@ -9,7 +9,7 @@ use super::splats::Splats;
 use crate::runner::{self, Batch, Plan, RunError, Tally};
 use crate::scene::Scene;
 use crate::sensors::{Sensor, SensorError};
-use crate::stats::Accumulator;
+use crate::stats::{Accumulator, TailSketch};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::time::Instant;
@@ -53,6 +53,11 @@ pub struct Estimate {
     pub terms: usize,
     /// One accumulator per measurement and term, measurement-major, each over all samples.
     pub values: Vec<Accumulator>,
+    /// The largest per-sample values, for the tail diagnosis: one sketch per value, or
+    /// one over all values of a sensor of many (see [`Splats::finish_tails`]); empty when
+    /// the estimate was not sampled here (numbers from elsewhere).
+    #[serde(skip)]
+    pub tails: Vec<TailSketch>,
     pub samples: u64,
     pub seconds: f64,
     pub diagnostics: Vec<Diagnostic>,
@@ -106,11 +111,17 @@ pub struct BatchTally {
     pub misplaced: u64,
     /// Time one thread spent on the batch.
     pub seconds: f64,
+    /// The largest per-sample values ([`Splats::finish_tails`]).
+    #[serde(default)]
+    pub tails: Vec<TailSketch>,
 }
 
 impl Tally for BatchTally {
     fn merge(&mut self, other: &Self) {
         self.values.merge(&other.values);
+        for (a, b) in self.tails.iter_mut().zip(&other.tails) {
+            a.merge(b);
+        }
         self.misplaced += other.misplaced;
         self.seconds += other.seconds;
     }
@@ -144,6 +155,7 @@ pub fn sample_batch(
             values: splats.finish(),
             misplaced: splats.misplaced(),
             seconds: start.elapsed().as_secs_f64(),
+            tails: splats.finish_tails(),
         },
     }
 }
@@ -171,6 +183,7 @@ pub fn estimate(
         values: vec![Accumulator::new(); sensor.measurements() * terms],
         misplaced: 0,
         seconds: 0.0,
+        tails: Vec::new(),
     };
     let mut samples = 0;
     let mut first = true;
@@ -194,6 +207,7 @@ pub fn estimate(
         sensor: sensor.name(),
         terms,
         values: total.values,
+        tails: total.tails,
         samples,
         seconds: start.elapsed().as_secs_f64(),
         diagnostics: estimator.diagnostics(scene, sensor),

@@ -10,7 +10,15 @@
 //! interleaved with other pixels', nor on where the zeros fall.
 
 use crate::runner::Tally;
-use crate::stats::Accumulator;
+use crate::stats::{Accumulator, TailSketch};
+
+/// Values each tail sketch keeps (2 KiB): `stats::tail` measured log-normal σ = 1 falsely
+/// diagnosed heavy in 17/500 seeds with 64, 2/500 with 256.
+pub const TAIL_CAPACITY: usize = 256;
+
+/// Sensors with at most this many cells get a tail sketch each; larger ones (cameras)
+/// share one over all their cells' per-sample values, so memory stays `O(cells)`.
+pub const SKETCH_PER_CELL_UP_TO: usize = 16;
 
 #[derive(Clone, Copy, Debug, Default)]
 struct Cell {
@@ -24,6 +32,8 @@ struct Cell {
 #[derive(Clone, Debug)]
 pub struct Splats {
     cells: Vec<Cell>,
+    /// The largest per-sample values: one sketch per cell, or one for all cells.
+    tails: Vec<TailSketch>,
     terms: usize,
     touched: Vec<usize>,
     samples: u64,
@@ -36,8 +46,12 @@ impl Splats {
     /// [`super::Estimator::terms`]).
     pub fn new(measurements: usize, terms: usize) -> Self {
         let terms = terms.max(1);
+        let cells = measurements * terms;
+        let sketches = if cells <= SKETCH_PER_CELL_UP_TO { cells } else { 1 };
+        let sketch = TailSketch::new(TAIL_CAPACITY).expect("the capacity is in range");
         Self {
-            cells: vec![Cell::default(); measurements * terms],
+            cells: vec![Cell::default(); cells],
+            tails: vec![sketch; sketches],
             terms,
             touched: Vec::with_capacity(64),
             samples: 0,
@@ -92,10 +106,12 @@ impl Splats {
     /// Ends the sample: each touched measurement's sum enters its accumulator (a sum of
     /// exactly 0 counts as one of the zeros; NaN and ±∞ are pushed and counted).
     pub fn end(&mut self) {
+        let per_cell = self.tails.len() == self.cells.len();
         for &i in &self.touched {
             let cell = &mut self.cells[i];
             if cell.pending != 0.0 {
                 cell.nonzero.push(cell.pending);
+                self.tails[if per_cell { i } else { 0 }].push(cell.pending);
             }
         }
         self.touched.clear();
@@ -110,6 +126,22 @@ impl Splats {
     /// Contributions sent to a measurement or term that does not exist.
     pub fn misplaced(&self) -> u64 {
         self.misplaced
+    }
+
+    /// The tail sketches over all samples (zeros included): one per cell for a sensor of
+    /// at most [`SKETCH_PER_CELL_UP_TO`] cells, else one over every cell's values.
+    pub fn finish_tails(&self) -> Vec<TailSketch> {
+        let per_cell = self.tails.len() == self.cells.len();
+        let mut tails = self.tails.clone();
+        if per_cell {
+            for (t, c) in tails.iter_mut().zip(&self.cells) {
+                t.push_zeros(self.samples - c.nonzero.total());
+            }
+        } else if let Some(t) = tails.first_mut() {
+            let nonzero: u64 = self.cells.iter().map(|c| c.nonzero.total()).sum();
+            t.push_zeros(self.samples * self.cells.len() as u64 - nonzero);
+        }
+        tails
     }
 
     /// One accumulator per cell (measurement-major, `terms` per measurement), each over
@@ -131,6 +163,9 @@ impl Tally for Splats {
         debug_assert_eq!(self.cells.len(), other.cells.len());
         for (a, b) in self.cells.iter_mut().zip(&other.cells) {
             a.nonzero.merge(&b.nonzero);
+        }
+        for (a, b) in self.tails.iter_mut().zip(&other.tails) {
+            a.merge(b);
         }
         self.samples += other.samples;
         self.misplaced += other.misplaced;

@@ -10,7 +10,10 @@
 
 use super::{holm_family, misplaced_reason, GateError, GateReport, Verdict};
 use crate::estimators::Estimate;
-use crate::stats::{normal_isf, one_sample_t_test, power, StatsError};
+use crate::stats::{
+    normal_isf, one_sample_t_test, pooled_skewness, power, Judgeable, NormalityRule, StatsError,
+    ROUNDING_TOLERANCE,
+};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -138,13 +141,40 @@ pub fn power_statement(
     })
 }
 
+/// Why one value cannot be judged by the t test.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Unjudged {
+    /// The value (measurement-major, as in [`Estimate::values`]).
+    pub index: usize,
+    /// In words, with what would settle it.
+    pub reason: String,
+}
+
+/// `|t|` beyond which a rejection stands even where the t test's normal approximation is
+/// not valid: Chebyshev's inequality `P(|x̄ − μ| ≥ k σ/√n) ≤ 1/k²` needs no shape, so a
+/// value `k ≥ 1/√α'` standard errors off is rejected at level `α'` whatever its
+/// skewness or contributions. (It uses the sample σ; under a heavy tail, whose sample σ
+/// is mostly too small, such a rejection is of an estimate that is too far off for the
+/// missing large values to explain only when it lies above the expected value. Both
+/// directions are taken here; the reason says which.)
+pub fn robust_t(per_value_alpha: f64) -> f64 {
+    1.0 / per_value_alpha.sqrt()
+}
+
 /// Tests a finished estimate against `expected` at family-wise level `alpha`, stating
 /// the power against `sensitivity`.
 ///
+/// Each value is first asked whether the t test may judge it ([`NormalityRule`] at the
+/// per-value level `α/m`: enough samples for its skewness — the larger of its own and
+/// its sensor's pooled skewness —, enough non-zero contributions, a zero variance that is
+/// evidence rather than luck) and whether its tail is heavy ([`TailSketch::diagnose`]:
+/// infinite variance makes the interval invalid).
+///
 /// Fail: non-finite samples, contributions to values that do not exist, or a value
-/// rejected (Holm). Inconclusive: no value rejected, but the test lacked the power asked
-/// for, or no value could see a multiplicative bias (every expected value 0). Pass:
-/// neither.
+/// rejected (Holm) that can be judged, or that cannot but lies beyond [`robust_t`].
+/// Inconclusive: no value rejected, but some value cannot be judged, the test lacked the
+/// power asked for, or no value could see a multiplicative bias (every expected value
+/// 0). Pass: none of these.
 pub fn judge(
     est: Estimate,
     expected: &[f64],
@@ -173,6 +203,23 @@ pub fn judge(
     let p: Vec<f64> = tests.iter().map(|t| t.p_value).collect();
     let (family_p, rejected) = holm_family(&p, alpha)?;
     let power = power_statement(&est, expected, alpha, sensitivity)?;
+    let unjudged = unjudged_values(&est, alpha)?;
+    let is_unjudged = |i: usize| unjudged.iter().find(|u| u.index == i);
+    let per_value = alpha / expected.len().max(1) as f64;
+    // Rejections that stand: judged ones, and unjudged ones beyond the robust bound.
+    let standing: Vec<usize> = rejected
+        .iter()
+        .copied()
+        .filter(|&i| is_unjudged(i).is_none() || tests[i].statistic.abs() >= robust_t(per_value))
+        .collect();
+    let name = |i: usize| {
+        let (j, k) = (i / est.terms, i % est.terms);
+        match (est.measurements(), est.terms) {
+            (1, 1) => String::new(),
+            (_, 1) => format!("measurement {j}: "),
+            _ => format!("measurement {j}, bounce {k}: "),
+        }
+    };
     let (verdict, reason) = if non_finite > 0 {
         (
             Verdict::Fail,
@@ -183,33 +230,46 @@ pub fn judge(
         )
     } else if est.misplaced > 0 {
         (Verdict::Fail, Some(misplaced_reason(&est)))
-    } else if let Some(&worst) = rejected.first() {
-        let (j, k) = (worst / est.terms, worst % est.terms);
-        let which = match (est.measurements(), est.terms) {
-            (1, 1) => String::new(),
-            (_, 1) => format!("measurement {j}: "),
-            _ => format!("measurement {j}, bounce {k}: "),
+    } else if let Some(&worst) = standing.first() {
+        let robust = match is_unjudged(worst) {
+            Some(u) => format!(
+                " (the t test cannot judge this value — {} — but it lies {:.0} standard errors off, beyond Chebyshev's bound {:.0} at α/m, which needs no normal approximation)",
+                u.reason,
+                tests[worst].statistic.abs(),
+                robust_t(per_value)
+            ),
+            None => String::new(),
         };
         (
             Verdict::Fail,
             Some(format!(
-                "{} of {} values rejected (Holm, family-wise α = {alpha:e}); worst, {which}{}",
-                rejected.len(),
+                "{} of {} values rejected (Holm, family-wise α = {alpha:e}); worst, {}{}{robust}",
+                standing.len(),
                 tests.len(),
+                name(worst),
                 tests[worst]
+            )),
+        )
+    } else if let Some(first) = unjudged.first() {
+        (
+            Verdict::Inconclusive,
+            Some(format!(
+                "{} of {} values cannot be judged by the t test; first, {}{}",
+                unjudged.len(),
+                tests.len(),
+                name(first.index),
+                first.reason
             )),
         )
     } else if power.achieved.is_none() {
         (
             Verdict::Inconclusive,
-            Some(format!(
-                "every expected value is 0: a multiplicative bias of any size leaves them 0, so this test cannot detect one (measure something the estimator can see)"
-            )),
+            Some("every expected value is 0: a multiplicative bias of any size leaves them 0, so this test cannot detect one (measure something the estimator can see)".into()),
         )
     } else if !power.sufficient() {
-        let needed = power.needed_samples.map_or("more samples".into(), |n| {
-            format!("≈ {n:.2e} samples", n = n as f64)
-        });
+        let needed = power
+            .needed_samples
+            .map_or("more samples".into(), |n| format!("≈ {:.2e} samples", n as f64));
         (
             Verdict::Inconclusive,
             Some(format!(
@@ -230,6 +290,78 @@ pub fn judge(
         expected: expected.to_vec(),
         tests,
         power: Some(power),
+        unjudged,
         estimate: Some(est),
     })
+}
+
+/// The values the t test cannot judge: by the normality rule at the per-value level, or
+/// by a heavy tail.
+fn unjudged_values(est: &Estimate, alpha: f64) -> Result<Vec<Unjudged>, GateError> {
+    let m = est.values.len().max(1);
+    let thresholds = NormalityRule::default().at_level(alpha / m as f64)?;
+    let pooled = if m > 1 {
+        pooled_skewness(&est.values).abs()
+    } else {
+        f64::NAN
+    };
+    // A spread at rounding level (an exact estimator) has no tail to fit: the fit to
+    // rounding noise is meaningless.
+    let rounding = |acc: &crate::stats::Accumulator| {
+        !(acc.std_dev() > ROUNDING_TOLERANCE * acc.mean().abs())
+    };
+    let all_rounding = est.values.iter().all(rounding);
+    let heavy: Vec<Option<String>> = est
+        .tails
+        .iter()
+        .enumerate()
+        .map(|(i, t)| {
+            let exact = if est.tails.len() == est.values.len() {
+                rounding(&est.values[i])
+            } else {
+                all_rounding
+            };
+            // Nor has a tail whose largest values agree to rounding (a bounded estimator
+            // whose top values are one level plus rounding noise).
+            let top = t.largest();
+            let flat = match (top.first(), top.last()) {
+                (Some(&hi), Some(&lo)) => !(hi - lo > 1e-9 * hi.abs()),
+                _ => true,
+            };
+            // And a fitted k̂ ≥ 1 (an infinite mean) contradicts the finite integral every
+            // estimator here estimates: such a fit is broken by ties or discrete values,
+            // not a diagnosis.
+            match t.diagnose() {
+                Ok(d) if d.heavy && !exact && !flat => {
+                    let shallow = d.fit.heavy() && d.fit.k < 1.0;
+                    let deep = d.deep_heavy && d.deep.as_ref().is_some_and(|f| f.k < 1.0);
+                    (shallow || deep).then(|| d.to_string())
+                }
+                _ => None,
+            }
+        })
+        .collect();
+    let tail_of = |i: usize| -> Option<&String> {
+        if heavy.len() == est.values.len() {
+            heavy[i].as_ref()
+        } else {
+            heavy.first().and_then(|h| h.as_ref())
+        }
+    };
+    let mut out = Vec::new();
+    for (i, acc) in est.values.iter().enumerate() {
+        let skew = if pooled.is_nan() {
+            f64::NAN
+        } else {
+            pooled.max(acc.skewness().abs())
+        };
+        let reason = match thresholds.judge(acc, skew) {
+            Judgeable::CannotJudge(why) => Some(why.to_string()),
+            _ => tail_of(i).cloned(),
+        };
+        if let Some(reason) = reason {
+            out.push(Unjudged { index: i, reason });
+        }
+    }
+    Ok(out)
 }

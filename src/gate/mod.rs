@@ -25,7 +25,7 @@ mod plan;
 
 pub use builder::Gate;
 pub use compare::{compare_estimators, compare_with_plans, Comparison};
-pub use judge::{judge, power_statement, PowerStatement, Sensitivity};
+pub use judge::{judge, power_statement, robust_t, PowerStatement, Sensitivity, Unjudged};
 pub use outcome::{CaseOutcome, JobLabels, MeasurementOutcome, SLOPE_LEVEL};
 pub use plan::{plan_comparison, plan_for_bias, ComparisonPlan, GatePlan};
 
@@ -139,6 +139,8 @@ pub struct GateReport {
     /// The power the tests had against the bias a pass claims to catch (`None` when not
     /// applicable).
     pub power: Option<PowerStatement>,
+    /// The values the t test cannot judge, and why.
+    pub unjudged: Vec<Unjudged>,
 }
 
 impl GateReport {
@@ -198,6 +200,7 @@ pub fn check_estimator(
             expected: expected.to_vec(),
             tests: Vec::new(),
             power: None,
+            unjudged: Vec::new(),
         });
     }
     let est = run_plan(scene, sensor, estimator, &config.plan, config.alpha)?;
@@ -237,6 +240,7 @@ pub(crate) fn run_plan(
             crate::stats::Accumulator::new();
             sensor.measurements() * estimator.terms().max(1)
         ],
+        tails: Vec::new(),
         samples: 0,
         seconds: 0.0,
         diagnostics: estimator.diagnostics(scene, sensor),

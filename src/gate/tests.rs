@@ -67,6 +67,7 @@ fn the_planned_gate_passes_the_correct_estimator_and_rejects_a_half_percent_bias
 fn an_all_nan_value_fails_with_its_reason_rather_than_erroring() {
     use crate::stats::Accumulator;
     let est = Estimate {
+        tails: Vec::new(),
         estimator: "all NaN".into(),
         sensor: "meter".into(),
         terms: 1,

@@ -242,6 +242,7 @@ impl Sampled {
             sensor: job.sensor.name(),
             terms: job.estimator.terms().max(1),
             values: pooled.values.clone(),
+            tails: pooled.tails.clone(),
             samples: self.samples,
             seconds: self.seconds,
             diagnostics: job.estimator.diagnostics(job.scene, job.sensor),

@@ -97,6 +97,7 @@ pub fn check_external(
         sensor: values.file.display().to_string(),
         terms: 1,
         values: vec![acc],
+        tails: Vec::new(),
         samples: values.values.len() as u64,
         seconds: 0.0,
         diagnostics: Vec::new(),
