@@ -64,6 +64,7 @@
 //! `tests/gates/external.rs`, which runs both on the gate matrix's budgets).
 
 pub mod cli;
+pub mod components;
 pub mod estimators;
 pub mod gate;
 pub mod operators;

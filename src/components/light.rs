@@ -1,0 +1,287 @@
+//! [`LightCheck`]: a light-sampling strategy ([`EmitterSampling`]) checked from a point
+//! against the shape it claims to sample, in solid angle at that point.
+//!
+//! The sampled points are seen as directions `ω = (y − x)/|y − x|` from `x`, whose density
+//! in solid angle is `p_σ` at the first point of the shape along `ω` (Veach 1997, §4.2.3).
+//! The checks: chi-square of the directions on a cap about the shape; `∫ p_σ dσ =
+//! ∫ p_σ(y) |cos θ_y| / |x − y|² dA(y) = 1` over the points `x` sees, by quadrature over
+//! the shape's own uniform area parameterisation ([`Shape::sample_area`], density
+//! `1/|A|`); and the returned pdf against [`EmitterSampling::pdf`].
+//!
+//! A strategy that returns points the shape hides from `x` (the far side of a sphere
+//! sampled by area) cannot be told apart from the near side by direction: its chi-square
+//! is inconclusive, and should be checked from where `x` sees every point (a planar
+//! shape, or a sphere sampled in its cone).
+
+use super::picture::{self, Row};
+use super::quadrature::Rule;
+use super::report::{adjudicate, chi_square_check, holm_adjusted, RawCase};
+use super::sampler::{normalisation_check, pdf_in_q, run_case};
+use super::{
+    check_alpha, check_count, relative_difference, stream_seed, Check, CheckKind,
+    ComponentError, ComponentReport, Domain, Histogram, Pictures, Verdict,
+};
+use crate::estimators::lights::EmitterSampling;
+use crate::scene::shape::Shape;
+use crate::space::sample::{Sampled, Warp};
+use crate::space::{Measure, Ray};
+use glam::{DVec2, DVec3};
+
+/// Directions from `from` to the points a strategy samples on a shape.
+struct LightWarp<'a, S: ?Sized> {
+    sampling: &'a S,
+    shape: &'a dyn Shape,
+    from: DVec3,
+}
+
+impl<S: EmitterSampling + ?Sized> Warp for LightWarp<'_, S> {
+    type Value = DVec3;
+    fn measure(&self) -> Measure {
+        Measure::SolidAngle
+    }
+    fn sample(&self, u: DVec2) -> Option<Sampled<DVec3>> {
+        let (p, pdf) = self.sampling.sample(self.shape, self.from, u)?;
+        let d = p.point - self.from;
+        (d.length_squared() > 0.0).then(|| Sampled {
+            value: d.normalize(),
+            pdf,
+        })
+    }
+    /// `p_σ` at the first point of the shape along `ω` (0 if it misses).
+    fn pdf(&self, w: &DVec3) -> f64 {
+        let ray = Ray {
+            origin: self.from,
+            direction: *w,
+        };
+        self.shape
+            .intersect(&ray, f64::INFINITY)
+            .map_or(0.0, |hit| {
+                self.sampling
+                    .pdf(self.shape, self.from, hit.at.point, hit.at.normal)
+            })
+    }
+}
+
+impl<S: EmitterSampling + ?Sized> LightWarp<'_, S> {
+    /// Whether `y` is the first point of the shape seen from `from` along its direction.
+    fn visible(&self, y: DVec3) -> bool {
+        let d = y - self.from;
+        let distance = d.length();
+        let ray = Ray {
+            origin: self.from,
+            direction: d / distance,
+        };
+        self.shape
+            .intersect(&ray, f64::INFINITY)
+            .is_some_and(|hit| hit.t >= distance * (1.0 - 1e-7))
+    }
+}
+
+/// Checks of light sampling from a point under construction. Defaults as for
+/// [`super::SamplerCheck`]: 200 000 samples at α = 1e-4, seed `0x11647`, 10 000 draws
+/// for pdf consistency (relative 1e-9); normalisation to 1e-6 (a 16-point rule on 8
+/// panels per axis of the shape's area parameterisation).
+pub struct LightCheck<'a> {
+    shape: &'a dyn Shape,
+    from: DVec3,
+    samples: usize,
+    alpha: f64,
+    seed: u64,
+    consistency_draws: usize,
+    pdf_tolerance: f64,
+    normalisation_tolerance: f64,
+    pictures: Pictures,
+}
+
+impl<'a> LightCheck<'a> {
+    /// Sampling `shape` as seen from the point `from` (off the shape).
+    pub fn new(shape: &'a dyn Shape, from: DVec3) -> Self {
+        Self {
+            shape,
+            from,
+            samples: 200_000,
+            alpha: 1e-4,
+            seed: 0x11647,
+            consistency_draws: 10_000,
+            pdf_tolerance: 1e-9,
+            normalisation_tolerance: 1e-6,
+            pictures: Pictures::Never,
+        }
+    }
+    pub fn samples(mut self, n: usize) -> Self {
+        self.samples = n;
+        self
+    }
+    pub fn alpha(mut self, alpha: f64) -> Self {
+        self.alpha = alpha;
+        self
+    }
+    pub fn seed(mut self, seed: u64) -> Self {
+        self.seed = seed;
+        self
+    }
+    pub fn normalisation_tolerance(mut self, t: f64) -> Self {
+        self.normalisation_tolerance = t;
+        self
+    }
+    pub fn pictures(mut self, pictures: Pictures) -> Self {
+        self.pictures = pictures;
+        self
+    }
+
+    /// A cap about the shape as seen from `from`: its bounding cone, or the cap of a
+    /// 33 × 33 grid of its area samples widened by 10 %.
+    fn domain(&self) -> Result<Domain, ComponentError> {
+        if let Some(cone) = self.shape.bounding_cone(self.from) {
+            return Ok(Domain::cone(cone.axis(), cone.one_minus_cos_max()));
+        }
+        let dirs: Vec<DVec3> = (0..=32)
+            .flat_map(|i| (0..=32).map(move |j| DVec2::new(i as f64 / 32.0, j as f64 / 32.0)))
+            .map(|u| (self.shape.sample_area(u.min(DVec2::splat(1.0 - 1e-12))).point - self.from).normalize())
+            .filter(|d| d.is_finite())
+            .collect();
+        let axis = dirs.iter().copied().sum::<DVec3>().normalize();
+        if !axis.is_finite() {
+            return Err(ComponentError::OutOfRange {
+                field: "from",
+                value: format!("{}", self.from),
+                allowed: "a point that sees the shape within a hemisphere",
+            });
+        }
+        let omc = dirs.iter().map(|d| 1.0 - d.dot(axis)).fold(0.0, f64::max);
+        Ok(Domain::cone(axis, (1.1 * omc).min(1.0)))
+    }
+
+    /// `∫ p_σ(y) |cos θ_y| / |x − y|² dA(y)` over the shape.
+    fn integral<S: EmitterSampling + ?Sized>(&self, sampling: &S) -> f64 {
+        let warp = LightWarp {
+            sampling,
+            shape: self.shape,
+            from: self.from,
+        };
+        let area_pdf = self.shape.pdf_area();
+        Rule::new(16, 8).integrate_2d([0.0, 1.0], [0.0, 1.0], |q| {
+            let y = self.shape.sample_area(DVec2::new(q[0], q[1]));
+            let d = y.point - self.from;
+            let d2 = d.length_squared();
+            if !warp.visible(y.point) {
+                return 0.0;
+            }
+            let cos = y.normal.dot(d).abs() / d2.sqrt();
+            sampling.pdf(self.shape, self.from, y.point, y.normal) * cos / (d2 * area_pdf)
+        })
+    }
+
+    /// Runs the three checks on `sampling`.
+    pub fn check<S: EmitterSampling + ?Sized>(
+        &self,
+        sampling: &S,
+    ) -> Result<ComponentReport, ComponentError> {
+        check_alpha(self.alpha)?;
+        check_count("samples", self.samples, 1, "[1, 2³²]")?;
+        let name = format!(
+            "{} sampling of a {} from ({:.3}, {:.3}, {:.3})",
+            sampling.name(),
+            self.shape.name(),
+            self.from.x,
+            self.from.y,
+            self.from.z
+        );
+        let domain = self.domain()?;
+        let warp = LightWarp {
+            sampling,
+            shape: self.shape,
+            from: self.from,
+        };
+        let mut run = run_case(&warp, &domain, self.samples, self.seed, self.alpha);
+        let hidden = super::sampler::uniforms(self.seed, self.samples)
+            .filter_map(|u| sampling.sample(self.shape, self.from, u))
+            .filter(|(p, _)| !warp.visible(p.point))
+            .count();
+        if hidden > 0 {
+            run.raw = RawCase::Untestable {
+                reason: format!(
+                    "{hidden} of {} sampled points are hidden by the shape itself from ({:.3}, {:.3}, {:.3}): a direction histogram cannot tell them from the points in front; check from a point that sees every point of the shape",
+                    self.samples, self.from.x, self.from.y, self.from.z
+                ),
+                fail: false,
+            };
+        }
+        let adjusted = match &run.raw {
+            RawCase::Tested(r) => holm_adjusted(&[r.p_value], self.alpha),
+            RawCase::Untestable { .. } => Vec::new(),
+        };
+        let cases = adjudicate(
+            vec![(name.clone(), run.raw, run.declined)],
+            &adjusted,
+            self.alpha,
+        );
+        let chi2 = chi_square_check(&cases, self.alpha, 1);
+        let mut pictures = Vec::new();
+        if let Some(dir) = self.pictures.folder(chi2.verdict == Verdict::Fail) {
+            let h = Histogram::new(&domain, &run.coordinates, |q| pdf_in_q(&warp, &domain, q));
+            let rows = [Row {
+                label: format!("{name}: directions in the cap about the shape"),
+                histogram: &h,
+            }];
+            pictures.push(picture::write(dir, &name, &rows)?);
+        }
+        let normalisation = normalisation_check(
+            self.integral(sampling),
+            self.normalisation_tolerance,
+            "the shape's solid angle",
+        );
+        let consistency = self.consistency(sampling);
+        Ok(ComponentReport {
+            component: name,
+            checks: vec![chi2, normalisation, consistency],
+            chi_square: cases,
+            pictures,
+        })
+    }
+
+    /// The returned pdf against [`EmitterSampling::pdf`] at the returned point.
+    fn consistency<S: EmitterSampling + ?Sized>(&self, sampling: &S) -> Check {
+        let mut worst: Option<(f64, f64, f64)> = None;
+        for u in super::sampler::uniforms(stream_seed(self.seed, 1), self.consistency_draws) {
+            let Some((p, pdf)) = sampling.sample(self.shape, self.from, u) else { continue };
+            let q = sampling.pdf(self.shape, self.from, p.point, p.normal);
+            let mut d = relative_difference(pdf, q);
+            if !d.is_finite() {
+                d = f64::INFINITY;
+            }
+            if worst.is_none_or(|w| d > w.0) {
+                worst = Some((d, pdf, q));
+            }
+        }
+        let (verdict, detail, figure) = match worst {
+            None => (
+                Verdict::Inconclusive,
+                "the strategy returned no point for any draw".to_owned(),
+                None,
+            ),
+            Some((d, returned, evaluated)) => {
+                let ok = d <= self.pdf_tolerance;
+                (
+                    if ok { Verdict::Pass } else { Verdict::Fail },
+                    format!(
+                        "largest relative difference of the returned pdf from pdf() over {} draws: {d:.3e} ({} tolerance {:e}){}",
+                        self.consistency_draws,
+                        if ok { "≤" } else { ">" },
+                        self.pdf_tolerance,
+                        if ok { String::new() } else { format!("; returned {returned:.6e}, pdf() {evaluated:.6e}") }
+                    ),
+                    Some(d),
+                )
+            }
+        };
+        Check {
+            kind: CheckKind::PdfConsistency,
+            verdict,
+            detail,
+            p_value: None,
+            alpha: None,
+            figure,
+        }
+    }
+}

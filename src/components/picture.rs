@@ -1,0 +1,213 @@
+//! SVG heatmaps of chi-square histograms (plotters, SVG backend): observed counts,
+//! expected counts (one colour scale for both) and standardised residuals `(O − E)/√E`
+//! on a diverging scale, side by side, one row per case.
+
+use super::{ComponentError, Histogram};
+use plotters::prelude::*;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// One row of a picture: a case's label and its histogram.
+pub(crate) struct Row<'a> {
+    pub label: String,
+    pub histogram: &'a Histogram,
+}
+
+const PANEL: (u32, u32) = (360, 300);
+const LABEL_HEIGHT: u32 = 28;
+const TITLE_HEIGHT: u32 = 40;
+
+/// Linear interpolation through colour stops (`t ∈ [0, 1]`).
+fn ramp(stops: &[(f64, [u8; 3])], t: f64) -> RGBColor {
+    let t = if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) };
+    for w in stops.windows(2) {
+        let ((t0, c0), (t1, c1)) = (w[0], w[1]);
+        if t <= t1 {
+            let s = if t1 > t0 { (t - t0) / (t1 - t0) } else { 0.0 };
+            let mix = |a: u8, b: u8| (a as f64 + s * (b as f64 - a as f64)).round() as u8;
+            return RGBColor(mix(c0[0], c1[0]), mix(c0[1], c1[1]), mix(c0[2], c1[2]));
+        }
+    }
+    let c = stops[stops.len() - 1].1;
+    RGBColor(c[0], c[1], c[2])
+}
+
+/// Sequential, dark to bright (close to matplotlib's viridis).
+fn counts_colour(t: f64) -> RGBColor {
+    ramp(
+        &[
+            (0.0, [68, 1, 84]),
+            (0.25, [59, 82, 139]),
+            (0.5, [33, 145, 140]),
+            (0.75, [94, 201, 98]),
+            (1.0, [253, 231, 37]),
+        ],
+        t,
+    )
+}
+
+/// Diverging, blue (too few samples) – white – red (too many), `t ∈ [−1, 1]`.
+fn residual_colour(t: f64) -> RGBColor {
+    ramp(
+        &[
+            (0.0, [33, 102, 172]),
+            (0.5, [247, 247, 247]),
+            (1.0, [178, 24, 43]),
+        ],
+        0.5 * (t + 1.0),
+    )
+}
+
+/// Samples where the pdf is zero.
+const IMPOSSIBLE: RGBColor = RGBColor(255, 0, 255);
+
+/// Draws the rows into an SVG string.
+pub(crate) fn svg(title: &str, rows: &[Row]) -> Result<String, String> {
+    let width = 3 * PANEL.0;
+    let height = TITLE_HEIGHT + rows.len().max(1) as u32 * (PANEL.1 + LABEL_HEIGHT);
+    let mut out = String::new();
+    draw(&mut out, (width, height), title, rows).map_err(|e| e.to_string())?;
+    Ok(out)
+}
+
+fn draw(
+    out: &mut String,
+    size: (u32, u32),
+    title: &str,
+    rows: &[Row],
+) -> Result<(), Box<dyn std::error::Error>> {
+    let root = SVGBackend::with_string(out, size).into_drawing_area();
+    root.fill(&WHITE)?;
+    let (head, body) = root.split_vertically(TITLE_HEIGHT);
+    head.draw(&Text::new(
+        title.to_owned(),
+        (12, 8),
+        ("sans-serif", 17).into_font(),
+    ))?;
+    head.draw(&Text::new(
+        "residual (O − E)/√E: blue, fewer samples than the pdf predicts; red, more; magenta, samples where the pdf is 0",
+        (12, 26),
+        ("sans-serif", 11).into_font(),
+    ))?;
+    let areas = body.split_evenly((rows.len().max(1), 1));
+    for (area, row) in areas.iter().zip(rows) {
+        let (label, panels) = area.split_vertically(LABEL_HEIGHT);
+        label.draw(&Text::new(
+            row.label.clone(),
+            (12, 8),
+            ("sans-serif", 14).into_font(),
+        ))?;
+        let h = row.histogram;
+        let top = h
+            .observed
+            .iter()
+            .chain(&h.expected)
+            .copied()
+            .fold(0.0f64, f64::max)
+            .max(1.0);
+        let n = h.observed.len();
+        let finite_max = (0..n)
+            .map(|i| h.residual(i).abs())
+            .filter(|r| r.is_finite())
+            .fold(0.0f64, f64::max);
+        let scale = finite_max.clamp(3.0, 10.0);
+        let panel_areas = panels.split_evenly((1, 3));
+        let captions = [
+            format!("observed (0 … {top:.0})"),
+            format!("expected N∫pdf (0 … {top:.0})"),
+            format!("(O − E)/√E (±{scale:.1}; worst {:+.1})", h.worst().2),
+        ];
+        for (k, (panel, caption)) in panel_areas.iter().zip(captions).enumerate() {
+            let colour = |i: usize| match k {
+                0 => counts_colour(h.observed[i] / top),
+                1 => counts_colour(h.expected[i] / top),
+                _ => {
+                    let r = h.residual(i);
+                    if r.is_infinite() {
+                        IMPOSSIBLE
+                    } else {
+                        residual_colour(r / scale)
+                    }
+                }
+            };
+            heatmap(panel, &caption, h, colour)?;
+        }
+    }
+    root.present()?;
+    Ok(())
+}
+
+fn heatmap(
+    area: &DrawingArea<SVGBackend, plotters::coord::Shift>,
+    caption: &str,
+    h: &Histogram,
+    colour: impl Fn(usize) -> RGBColor,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let (x, y) = (h.rect.x, h.rect.y);
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, ("sans-serif", 13))
+        .margin(6)
+        .x_label_area_size(34)
+        .y_label_area_size(44)
+        .build_cartesian_2d(x[0]..x[1], y[0]..y[1])?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc(h.axis_names[0])
+        .y_desc(h.axis_names[1])
+        .x_labels(5)
+        .y_labels(5)
+        .label_style(("sans-serif", 11))
+        .draw()?;
+    let [rx, ry] = h.resolution;
+    let (wx, wy) = ((x[1] - x[0]) / rx as f64, (y[1] - y[0]) / ry as f64);
+    chart.draw_series((0..rx * ry).map(|i| {
+        let (ix, iy) = ((i % rx) as f64, (i / rx) as f64);
+        Rectangle::new(
+            [
+                (x[0] + ix * wx, y[0] + iy * wy),
+                (x[0] + (ix + 1.0) * wx, y[0] + (iy + 1.0) * wy),
+            ],
+            colour(i).filled(),
+        )
+    }))?;
+    Ok(())
+}
+
+/// A file name from a component's name: lower-case ASCII words joined by `-`.
+pub(crate) fn slug(name: &str) -> String {
+    let mut s = String::new();
+    for c in name.chars() {
+        if c.is_ascii_alphanumeric() {
+            s.push(c.to_ascii_lowercase());
+        } else if !s.ends_with('-') {
+            s.push('-');
+        }
+    }
+    let s: String = s.trim_matches('-').chars().take(64).collect();
+    if s.is_empty() {
+        "component".into()
+    } else {
+        s
+    }
+}
+
+/// Draws the rows and writes them to `dir/<slug>.svg` atomically (a temporary file in
+/// the same folder, then renamed).
+pub(crate) fn write(dir: &Path, name: &str, rows: &[Row]) -> Result<PathBuf, ComponentError> {
+    let path = dir.join(format!("{}.svg", slug(name)));
+    let fail = |message: String| ComponentError::Picture {
+        path: path.clone(),
+        message,
+    };
+    let text = svg(name, rows).map_err(fail)?;
+    std::fs::create_dir_all(dir).map_err(|e| fail(e.to_string()))?;
+    let tmp = dir.join(format!(".{}.{}.tmp", slug(name), std::process::id()));
+    let mut file = std::fs::File::create(&tmp).map_err(|e| fail(e.to_string()))?;
+    file.write_all(text.as_bytes())
+        .and_then(|_| file.sync_all())
+        .map_err(|e| fail(e.to_string()))?;
+    drop(file);
+    std::fs::rename(&tmp, &path).map_err(|e| fail(e.to_string()))?;
+    Ok(path)
+}

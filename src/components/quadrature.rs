@@ -1,0 +1,81 @@
+//! Composite Gauss–Legendre quadrature (nodes from the `gauss-quad` crate) on rectangles
+//! and on the sphere of directions.
+
+use gauss_quad::legendre::GaussLegendre;
+use glam::DVec3;
+use std::f64::consts::PI;
+
+/// A tensor rule: `panels` sub-intervals per axis of an `nodes`-point rule each.
+#[derive(Clone, Debug)]
+pub(crate) struct Rule {
+    /// Nodes on `[−1, 1]` with weights.
+    pairs: Vec<(f64, f64)>,
+    panels: usize,
+}
+
+impl Rule {
+    /// `nodes ≥ 1`, `panels ≥ 1`.
+    pub(crate) fn new(nodes: usize, panels: usize) -> Self {
+        let degree = nodes.max(1).try_into().expect("at least one node");
+        Self {
+            pairs: GaussLegendre::new(degree).as_node_weight_pairs().to_vec(),
+            panels: panels.max(1),
+        }
+    }
+
+    /// The nodes and weights of the composite rule on `[a, b]`.
+    pub(crate) fn on(&self, a: f64, b: f64) -> Vec<(f64, f64)> {
+        let h = (b - a) / self.panels as f64;
+        let mut out = Vec::with_capacity(self.panels * self.pairs.len());
+        for k in 0..self.panels {
+            let mid = a + (k as f64 + 0.5) * h;
+            for &(x, w) in &self.pairs {
+                out.push((mid + 0.5 * h * x, 0.5 * h * w));
+            }
+        }
+        out
+    }
+
+    /// `∫∫ f` over `[x₀, x₁] × [y₀, y₁]`.
+    pub(crate) fn integrate_2d(&self, x: [f64; 2], y: [f64; 2], f: impl Fn([f64; 2]) -> f64) -> f64 {
+        let (xs, ys) = (self.on(x[0], x[1]), self.on(y[0], y[1]));
+        let mut sum = 0.0;
+        for &(qx, wx) in &xs {
+            let mut row = 0.0;
+            for &(qy, wy) in &ys {
+                row += wy * f([qx, qy]);
+            }
+            sum += wx * row;
+        }
+        sum
+    }
+
+    /// `∫_{S²} f dσ` as the sum of the two hemispheres, each in `(cos θ, φ)`.
+    pub(crate) fn integrate_sphere(&self, f: impl Fn(DVec3) -> f64) -> f64 {
+        let g = |z: f64, phi: f64| {
+            let s = (1.0 - z * z).max(0.0).sqrt();
+            DVec3::new(s * phi.cos(), s * phi.sin(), z)
+        };
+        self.integrate_2d([0.0, 1.0], [0.0, 2.0 * PI], |q| {
+            let w = g(q[0], q[1]);
+            f(w) + f(DVec3::new(w.x, w.y, -w.z))
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sphere_area_and_a_polynomial_are_exact() {
+        let r = Rule::new(8, 2);
+        assert!((r.integrate_sphere(|_| 1.0) - 4.0 * PI).abs() < 1e-12);
+        // ∫ z² dσ = 4π/3.
+        assert!((r.integrate_sphere(|w| w.z * w.z) - 4.0 * PI / 3.0).abs() < 1e-12);
+        let sq = r.integrate_2d([0.0, 2.0], [1.0, 3.0], |q| q[0] * q[1]);
+        assert!((sq - 8.0).abs() < 1e-12);
+        // A wrong answer is told apart: ∫ z² dσ is not 4π.
+        assert!((r.integrate_sphere(|w| w.z * w.z) - 4.0 * PI).abs() > 1.0);
+    }
+}
