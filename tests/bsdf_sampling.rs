@@ -1,43 +1,23 @@
-//! BSDF sampling checked as Mitsuba 0.6 checks it, three ways: a chi-square fit of the
-//! sampled directions against the BSDF's pdf (in projected solid angle), the pdf returned
-//! with each sample against the pdf evaluated there, and the value returned with each
-//! sample against `f_s` evaluated for the pair in the sampled transport mode. The pdfs'
-//! normalisation is checked by quadrature in `scene::bsdf::sampling_tests`.
+//! BSDF sampling checked as Mitsuba 0.6 checks it, three ways, through the public
+//! `furnace::components::BsdfCheck` driver: a chi-square fit of the sampled directions
+//! against the BSDF's pdf (in projected solid angle), the pdf returned with each sample
+//! against the pdf evaluated there, and the value returned with each sample against `f_s`
+//! evaluated for the pair in the sampled transport mode. The pdfs' normalisation is
+//! checked by quadrature in `scene::bsdf::sampling_tests` (and by `BsdfCheck`).
 //!
-//! False-positive rate: α = 1e-4 per chi-square test (`Chi2Config::default`), fixed seeds.
+//! False-positive rate: α = 1e-4 family-wise over each BSDF's 3 given directions × 2
+//! modes (Holm), 200 000 samples per case, fixed seeds; value and pdf to 1e-9 relative.
 
 mod warp_check;
 
+use furnace::components::{BsdfCheck, CheckKind, Domain, SamplerCheck, Verdict};
 use furnace::scene::bsdf::{
     Bsdf, BsdfSample, Lambertian, OutgoingLobe, ShadingNormalLambertian, Transport,
 };
 use furnace::space::sample::{Sampled, Warp};
-use furnace::space::{Frame, Measure};
+use furnace::space::Measure;
 use glam::{DVec2, DVec3};
-use warp_check::{Param, WarpCase};
-
-/// Directions sampled by a BSDF for a fixed `given` direction, as a [`Warp`].
-struct BsdfWarp {
-    bsdf: Box<dyn Bsdf>,
-    given: DVec3,
-    mode: Transport,
-}
-
-impl Warp for BsdfWarp {
-    type Value = DVec3;
-    fn measure(&self) -> Measure {
-        Measure::ProjectedSolidAngle
-    }
-    fn sample(&self, u: DVec2) -> Option<Sampled<DVec3>> {
-        self.bsdf.sample(self.given, u, self.mode).map(|s| Sampled {
-            value: s.direction,
-            pdf: s.pdf,
-        })
-    }
-    fn pdf(&self, w: &DVec3) -> f64 {
-        self.bsdf.pdf(self.given, *w, self.mode)
-    }
-}
+use warp_check::{on_failure, verdict, CHI2_SAMPLES};
 
 fn given_directions() -> [DVec3; 3] {
     [
@@ -47,49 +27,46 @@ fn given_directions() -> [DVec3; 3] {
     ]
 }
 
-/// Makes a fresh BSDF (each chi-square case owns its own).
-type MakeBsdf = fn() -> Box<dyn Bsdf>;
-
-fn bsdfs() -> Vec<(&'static str, MakeBsdf)> {
+fn bsdfs() -> Vec<(&'static str, Box<dyn Bsdf>)> {
     vec![
-        ("lambertian", || Box::new(Lambertian::new(0.8).unwrap())),
-        ("shading-normal lambertian", || {
-            Box::new(ShadingNormalLambertian::new(0.7, 0.5).unwrap())
-        }),
-        ("outgoing lobe m = 3", || {
-            Box::new(OutgoingLobe::new(0.9, 3.0).unwrap())
-        }),
-        ("outgoing lobe m = 20", || {
-            Box::new(OutgoingLobe::new(0.9, 20.0).unwrap())
-        }),
+        ("lambertian", Box::new(Lambertian::new(0.8).unwrap())),
+        (
+            "shading-normal lambertian",
+            Box::new(ShadingNormalLambertian::new(0.7, 0.5).unwrap()),
+        ),
+        (
+            "outgoing lobe m = 3",
+            Box::new(OutgoingLobe::new(0.9, 3.0).unwrap()),
+        ),
+        (
+            "outgoing lobe m = 20",
+            Box::new(OutgoingLobe::new(0.9, 20.0).unwrap()),
+        ),
     ]
 }
 
-const MODES: [Transport; 2] = [Transport::Radiance, Transport::Importance];
-
-fn hemisphere() -> Param {
-    Param::hemisphere(Frame::from_normal(DVec3::Z))
+/// The public driver at these tests' settings, for the checks `kinds`.
+fn check(name: &str, kinds: &[CheckKind]) -> BsdfCheck {
+    BsdfCheck::new()
+        .name(name)
+        .given_directions(given_directions())
+        .modes(&[Transport::Radiance, Transport::Importance])
+        .samples(CHI2_SAMPLES)
+        .alpha(1e-4)
+        .seed(0xB5DF)
+        .only(kinds)
+        .pictures(on_failure("bsdf-sampling"))
 }
 
 #[test]
 fn bsdf_sampling_fits_its_pdf_by_chi_square() {
-    for (name, make) in bsdfs() {
-        for mode in MODES {
-            for given in given_directions() {
-                let case = WarpCase::new(
-                    name,
-                    BsdfWarp {
-                        bsdf: make(),
-                        given,
-                        mode,
-                    },
-                    hemisphere(),
-                );
-                let report = case.chi2(0xB5DF);
-                println!("{name} {mode:?} {given}: p = {:.3e}", report.p_value);
-                assert!(report.passed, "{name} {mode:?} given {given}: {report}");
-            }
-        }
+    for (name, bsdf) in bsdfs() {
+        let report = check(name, &[CheckKind::ChiSquare])
+            .check(bsdf.as_ref())
+            .unwrap();
+        println!("{report}");
+        assert_eq!(report.chi_square.len(), 6);
+        assert_eq!(verdict(&report, CheckKind::ChiSquare), Verdict::Pass, "{report}");
     }
 }
 
@@ -116,73 +93,81 @@ fn chi_square_rejects_a_sampler_paired_with_the_other_modes_pdf() {
             self.0.pdf(DVec3::Z, *w, Transport::Importance)
         }
     }
-    let case = WarpCase::new(
+    let report = SamplerCheck::new(
         "lobe: radiance sampler, importance pdf",
-        SwappedModes(OutgoingLobe::new(0.9, 3.0).unwrap()),
-        hemisphere(),
+        Domain::hemisphere(DVec3::Z),
+    )
+    .samples(CHI2_SAMPLES)
+    .alpha(1e-4)
+    .seed(0xB5DF)
+    .only(&[CheckKind::ChiSquare])
+    .pictures(on_failure("bsdf-sampling"))
+    .check(&SwappedModes(OutgoingLobe::new(0.9, 3.0).unwrap()))
+    .unwrap();
+    assert_eq!(
+        verdict(&report, CheckKind::ChiSquare),
+        Verdict::Fail,
+        "the swapped pdf was accepted: {report}"
     );
-    let report = case.chi2(0xB5DF);
-    assert!(!report.passed, "the swapped pdf was accepted: {report}");
-}
-
-/// Largest relative difference of the value returned with a sample from `f_s` of the
-/// pair in the sampled mode, and of the returned pdf from `pdf()`.
-fn worst_mismatch(
-    bsdf: &dyn Bsdf,
-    given: DVec3,
-    mode: Transport,
-    sample: impl Fn(DVec2) -> Option<BsdfSample>,
-) -> (f64, f64) {
-    let rel = |a: f64, b: f64| {
-        if a == b {
-            0.0
-        } else {
-            (a - b).abs() / a.abs().max(b.abs())
-        }
-    };
-    let mut worst = (0.0f64, 0.0f64);
-    for i in 0..64 {
-        for j in 0..64 {
-            let u = DVec2::new((i as f64 + 0.5) / 64.0, (j as f64 + 0.5) / 64.0);
-            if let Some(s) = sample(u) {
-                let f = bsdf.eval_pair(given, s.direction, mode);
-                worst.0 = worst.0.max(rel(s.value, f));
-                worst.1 = worst.1.max(rel(s.pdf, bsdf.pdf(given, s.direction, mode)));
-            }
-        }
-    }
-    worst
 }
 
 #[test]
 fn returned_value_and_pdf_match_evaluation() {
-    for (name, make) in bsdfs() {
-        let bsdf = make();
-        for mode in MODES {
-            for given in given_directions() {
-                let (value, pdf) =
-                    worst_mismatch(bsdf.as_ref(), given, mode, |u| bsdf.sample(given, u, mode));
-                assert!(
-                    value < 1e-9,
-                    "{name} {mode:?} {given}: value off by {value}"
-                );
-                assert!(pdf < 1e-9, "{name} {mode:?} {given}: pdf off by {pdf}");
-            }
+    for (name, bsdf) in bsdfs() {
+        let report = check(name, &[CheckKind::SampleValue, CheckKind::PdfConsistency])
+            .check(bsdf.as_ref())
+            .unwrap();
+        assert!(report.passed(), "{report}");
+        for kind in [CheckKind::SampleValue, CheckKind::PdfConsistency] {
+            assert!(report.check(kind).unwrap().figure.unwrap() < 1e-9, "{report}");
         }
     }
 }
 
-/// A sampler that returns `f_s(ωi → ωo)` with the arguments in the radiance order while
-/// it samples for importance: for the non-reciprocal lobe the value is wrong.
-#[test]
-fn value_check_rejects_the_forward_bsdf_in_importance_mode() {
-    let lobe = OutgoingLobe::new(0.9, 3.0).unwrap();
-    let given = given_directions()[1];
-    let (value, _) = worst_mismatch(&lobe, given, Transport::Importance, |u| {
-        lobe.sample(given, u, Transport::Importance).map(|mut s| {
-            s.value = lobe.eval(s.direction, given);
+/// The lobe whose importance-mode sample returns `f_s(ωi → ωo)` with the arguments in the
+/// radiance order, `f_s(sampled → given)`: for the non-reciprocal lobe the value is wrong.
+#[derive(Debug)]
+struct ForwardValue(OutgoingLobe);
+
+impl Bsdf for ForwardValue {
+    fn eval(&self, wi: DVec3, wo: DVec3) -> f64 {
+        self.0.eval(wi, wo)
+    }
+    fn sample(&self, given: DVec3, u: DVec2, mode: Transport) -> Option<BsdfSample> {
+        self.0.sample(given, u, mode).map(|mut s| {
+            if mode == Transport::Importance {
+                s.value = self.0.eval(s.direction, given);
+            }
             s
         })
-    });
-    assert!(value > 1e-3, "the forward value went unnoticed ({value})");
+    }
+    fn pdf(&self, given: DVec3, sampled: DVec3, mode: Transport) -> f64 {
+        self.0.pdf(given, sampled, mode)
+    }
+    fn albedo(&self, wi: DVec3) -> f64 {
+        self.0.albedo(wi)
+    }
+    fn is_reciprocal(&self) -> bool {
+        false
+    }
+    fn name(&self) -> &'static str {
+        "lobe returning the forward value in importance mode"
+    }
+}
+
+#[test]
+fn value_check_rejects_the_forward_bsdf_in_importance_mode() {
+    let report = check(
+        "lobe, forward value",
+        &[CheckKind::SampleValue, CheckKind::PdfConsistency],
+    )
+    .check(&ForwardValue(OutgoingLobe::new(0.9, 3.0).unwrap()))
+    .unwrap();
+    let value = report.check(CheckKind::SampleValue).unwrap();
+    assert!(
+        value.verdict == Verdict::Fail && value.figure.unwrap() > 1e-3,
+        "the forward value went unnoticed: {value}"
+    );
+    // Its pdf is right: only the value check fails.
+    assert_eq!(verdict(&report, CheckKind::PdfConsistency), Verdict::Pass);
 }

@@ -11,14 +11,45 @@
 
 mod warp_check;
 
+use furnace::components::{CheckKind, Domain, SamplerCheck, Verdict};
 use furnace::space::sample::{
     CosineHemisphere, SphereSolidAngle, UniformCone, UniformDisk, UniformHemisphere,
     UniformParallelogram, UniformSphere, UniformTriangle, Warp,
 };
-use furnace::space::{Frame, Measure};
+use furnace::space::Measure;
 use glam::{DVec2, DVec3};
 use std::f64::consts::PI;
-use warp_check::{Param, WarpCase};
+use warp_check::{on_failure, verdict, CHI2_SAMPLES};
+
+/// A named sampler with the domain its checks use.
+struct WarpCase {
+    name: &'static str,
+    warp: Box<dyn Warp<Value = DVec3>>,
+    domain: Domain,
+}
+
+impl WarpCase {
+    fn new(name: &'static str, warp: impl Warp<Value = DVec3> + 'static, domain: Domain) -> Self {
+        Self {
+            name,
+            warp: Box::new(warp),
+            domain,
+        }
+    }
+
+    /// The public driver at the settings of these tests: 200 000 samples, α = 1e-4.
+    fn check(&self, seed: u64, kinds: &[CheckKind], test: &str) -> furnace::components::ComponentReport {
+        SamplerCheck::new(self.name, self.domain)
+            .samples(CHI2_SAMPLES)
+            .alpha(1e-4)
+            .seed(seed)
+            .consistency_draws(10_000)
+            .only(kinds)
+            .pictures(on_failure(test))
+            .check(self.warp.as_ref())
+            .unwrap_or_else(|e| panic!("{}: the check could not run: {e}", self.name))
+    }
+}
 
 fn sphere_solid_angle() -> SphereSolidAngle {
     SphereSolidAngle::new(DVec3::new(0.3, -0.2, 0.1), DVec3::new(1.3, 0.8, 2.1), 1.1)
@@ -62,35 +93,35 @@ fn cases() -> Vec<WarpCase> {
         WarpCase::new(
             "cosine hemisphere",
             CosineHemisphere,
-            Param::hemisphere(Frame::from_normal(DVec3::Z)),
+            Domain::hemisphere(DVec3::Z),
         ),
         WarpCase::new(
             "uniform hemisphere",
             UniformHemisphere,
-            Param::hemisphere(Frame::from_normal(DVec3::Z)),
+            Domain::hemisphere(DVec3::Z),
         ),
-        WarpCase::new("uniform sphere", UniformSphere, Param::sphere()),
+        WarpCase::new("uniform sphere", UniformSphere, Domain::sphere()),
         WarpCase::new(
             "uniform cone",
             cone,
-            Param::cone(Frame::from_normal(DVec3::Z), 0.3),
+            Domain::cone(DVec3::Z, 0.3),
         ),
         WarpCase::new(
             "narrow uniform cone",
             narrow_cone,
-            Param::cone(Frame::from_normal(DVec3::Z), 1e-7),
+            Domain::cone(DVec3::Z, 1e-7),
         ),
         WarpCase::new(
             "sphere by solid angle",
             ssa,
-            Param::cone(Frame::from_normal(ssa.axis()), ssa.one_minus_cos_max()),
+            Domain::cone(ssa.axis(), ssa.one_minus_cos_max()),
         ),
-        WarpCase::new("uniform disk", disk(), Param::disk(&disk())),
-        WarpCase::new("uniform triangle", triangle(), Param::triangle(&triangle())),
+        WarpCase::new("uniform disk", disk(), Domain::disk(&disk())),
+        WarpCase::new("uniform triangle", triangle(), Domain::triangle(&triangle())),
         WarpCase::new(
             "uniform parallelogram",
             parallelogram(),
-            Param::parallelogram(&parallelogram()),
+            Domain::parallelogram(&parallelogram()),
         ),
     ]
 }
@@ -119,7 +150,7 @@ impl<W: Warp<Value = DVec3>, F: Fn(&DVec3) -> f64> Warp for WrongPdf<W, F> {
 
 /// Each sampler paired with a plausible wrong pdf: the mistake a renderer author makes.
 fn wrong_cases() -> Vec<WarpCase> {
-    let hemi = Param::hemisphere(Frame::from_normal(DVec3::Z));
+    let hemi = Domain::hemisphere(DVec3::Z);
     let ssa = sphere_solid_angle();
     let (d, t, p) = (disk(), triangle(), parallelogram());
     vec![
@@ -147,7 +178,7 @@ fn wrong_cases() -> Vec<WarpCase> {
                 warp: UniformSphere,
                 pdf: |w: &DVec3| (1.0 + 0.1 * w.z) / (4.0 * PI),
             },
-            Param::sphere(),
+            Domain::sphere(),
         ),
         // The cone from the tangent half-angle atan(r/d) instead of asin(r/d).
         WarpCase::new(
@@ -167,7 +198,7 @@ fn wrong_cases() -> Vec<WarpCase> {
                     }
                 },
             },
-            Param::cone(Frame::from_normal(ssa.axis()), ssa.one_minus_cos_max()),
+            Domain::cone(ssa.axis(), ssa.one_minus_cos_max()),
         ),
         // Polar sampling with r = R u has density 1/(2π R ρ) in area.
         WarpCase::new(
@@ -183,7 +214,7 @@ fn wrong_cases() -> Vec<WarpCase> {
                     }
                 },
             },
-            Param::disk(&d),
+            Domain::disk(&d),
         ),
         // The density of barycentrics drawn uniformly on the unit square and folded.
         WarpCase::new(
@@ -199,7 +230,7 @@ fn wrong_cases() -> Vec<WarpCase> {
                     }
                 },
             },
-            Param::triangle(&t),
+            Domain::triangle(&t),
         ),
         // Area as |u||v|, forgetting the shear.
         WarpCase::new(
@@ -214,7 +245,7 @@ fn wrong_cases() -> Vec<WarpCase> {
                     }
                 },
             },
-            Param::parallelogram(&p),
+            Domain::parallelogram(&p),
         ),
     ]
 }
@@ -227,32 +258,37 @@ fn barycentric0(t: &UniformTriangle, x: DVec3) -> f64 {
 #[test]
 fn every_sampler_fits_its_pdf_by_chi_square() {
     for case in cases() {
-        let report = case.chi2(0xC0FFEE);
-        println!("{}: p = {:.3e}", case.name, report.p_value);
-        assert!(report.passed, "{}: {report}", case.name);
+        let report = case.check(0xC0FFEE, &[CheckKind::ChiSquare], "samplers-fit");
+        println!("{report}");
+        assert_eq!(verdict(&report, CheckKind::ChiSquare), Verdict::Pass, "{report}");
     }
 }
 
 #[test]
 fn chi_square_rejects_every_wrong_pdf() {
     for case in wrong_cases() {
-        let report = case.chi2(0xC0FFEE);
-        println!("{}: {report}", case.name);
-        assert!(
-            !report.passed,
+        let report = case.check(0xC0FFEE, &[CheckKind::ChiSquare], "samplers-wrong-pdf");
+        println!("{report}");
+        assert_eq!(
+            verdict(&report, CheckKind::ChiSquare),
+            Verdict::Fail,
             "{}: the wrong pdf was accepted: {report}",
             case.name
         );
+        assert_eq!(report.pictures.len(), 1, "{}: no picture written", case.name);
+        assert!(report.pictures[0].exists());
     }
 }
 
 #[test]
 fn every_pdf_integrates_to_one() {
     for case in cases() {
-        let integral = case.integral();
+        let report = case.check(0xC0FFEE, &[CheckKind::Normalisation], "samplers-norm");
+        let check = report.check(CheckKind::Normalisation).unwrap();
+        let integral = check.figure.unwrap();
         assert!(
-            (integral - 1.0).abs() < 1e-9,
-            "{}: ∫ pdf = {integral}",
+            (integral - 1.0).abs() < 1e-9 && check.verdict == Verdict::Pass,
+            "{}: {check}",
             case.name
         );
     }
@@ -268,22 +304,25 @@ fn normalisation_rejects_a_pdf_off_by_a_constant_factor() {
             warp: CosineHemisphere,
             pdf: |w: &DVec3| w.z.max(0.0) / PI,
         },
-        Param::hemisphere(Frame::from_normal(DVec3::Z)),
+        Domain::hemisphere(DVec3::Z),
     );
-    let integral = case.integral();
-    assert!((integral - 2.0 / 3.0).abs() < 1e-9, "∫ pdf = {integral}");
+    let report = case.check(0xC0FFEE, &[CheckKind::Normalisation], "samplers-norm");
+    let check = report.check(CheckKind::Normalisation).unwrap();
+    let integral = check.figure.unwrap();
+    assert!((integral - 2.0 / 3.0).abs() < 1e-9, "{check}");
+    assert_eq!(check.verdict, Verdict::Fail, "{check}");
 }
 
 #[test]
 fn returned_pdf_matches_pdf_function() {
     for case in cases() {
-        if let Some(mismatch) = case.worst_pdf_mismatch(7, 10_000) {
-            assert!(
-                mismatch < 1e-9,
-                "{}: relative mismatch {mismatch}",
-                case.name
-            );
-        }
+        let report = case.check(7, &[CheckKind::PdfConsistency], "samplers-consistency");
+        let check = report.check(CheckKind::PdfConsistency).unwrap();
+        assert!(
+            check.verdict == Verdict::Pass && check.figure.unwrap() < 1e-9,
+            "{}: {check}",
+            case.name
+        );
     }
 }
 
@@ -313,8 +352,12 @@ fn pdf_consistency_rejects_a_sampler_returning_another_measure() {
     let case = WarpCase::new(
         "cosine sampler returning its solid-angle pdf",
         ReturnsSolidAnglePdf,
-        Param::hemisphere(Frame::from_normal(DVec3::Z)),
+        Domain::hemisphere(DVec3::Z),
     );
-    let mismatch = case.worst_pdf_mismatch(7, 10_000).expect("samples drawn");
-    assert!(mismatch > 1e-9, "mismatch {mismatch} went unnoticed");
+    let report = case.check(7, &[CheckKind::PdfConsistency], "samplers-consistency");
+    let check = report.check(CheckKind::PdfConsistency).unwrap();
+    assert!(
+        check.verdict == Verdict::Fail && check.figure.unwrap() > 1e-9,
+        "mismatch went unnoticed: {check}"
+    );
 }

@@ -158,6 +158,7 @@ fn heatmap(
         .x_labels(5)
         .y_labels(5)
         .label_style(("sans-serif", 11))
+        .axis_desc_style(("sans-serif", 14))
         .draw()?;
     let [rx, ry] = h.resolution;
     let (wx, wy) = ((x[1] - x[0]) / rx as f64, (y[1] - y[0]) / ry as f64);
