@@ -271,7 +271,12 @@ impl BsdfCheck {
                     p.push(r.p_value);
                 }
                 raw.push((g.case_label(*mode), run.raw, run.declined));
-                coordinates.push(run.coordinates);
+                // Kept only for pictures.
+                coordinates.push(if self.pictures == Pictures::Never {
+                    Vec::new()
+                } else {
+                    run.coordinates
+                });
             }
         }
         let adjoint = wants(CheckKind::Adjointness).then(|| {
@@ -289,15 +294,9 @@ impl BsdfCheck {
 
         let mut checks = Vec::new();
         let mut chi_square = Vec::new();
-        let mut pictures = Vec::new();
         if wants(CheckKind::ChiSquare) {
             chi_square = adjudicate(raw, &adjusted, self.alpha);
-            let check = chi_square_check(&chi_square, self.alpha, family);
-            if let Some(dir) = self.pictures.folder(check.verdict == Verdict::Fail) {
-                let path = self.picture(bsdf, &name, &cases, &chi_square, &coordinates, dir)?;
-                pictures.push(path);
-            }
-            checks.push(check);
+            checks.push(chi_square_check(&chi_square, self.alpha, family));
         }
         if wants(CheckKind::Normalisation) {
             checks.push(checks::normalisation(bsdf, &cases, self.normalisation_tolerance));
@@ -322,6 +321,14 @@ impl BsdfCheck {
             let adjusted_p = *adjusted.last().unwrap_or(&1.0);
             checks.push(checks::adjointness_check(&welch, means, adjusted_p, self.alpha));
         }
+        let failed = checks.iter().any(|c| c.verdict == Verdict::Fail);
+        let mut pictures = Vec::new();
+        if let Some(dir) = self.pictures.folder(failed) {
+            if !chi_square.is_empty() {
+                let path = self.picture(bsdf, &name, &cases, &chi_square, &coordinates, dir)?;
+                pictures.push(path);
+            }
+        }
         Ok(ComponentReport {
             component: name,
             checks,
@@ -330,8 +337,8 @@ impl BsdfCheck {
         })
     }
 
-    /// One row per failing case (all cases when pictures are always wanted), worst first,
-    /// at most [`MAX_PICTURE_ROWS`].
+    /// One row per failing chi-square case, worst first (every case when pictures are
+    /// always wanted, or when another check failed), at most [`MAX_PICTURE_ROWS`].
     fn picture<B: Bsdf + ?Sized>(
         &self,
         bsdf: &B,
@@ -341,10 +348,10 @@ impl BsdfCheck {
         coordinates: &[Vec<[f64; 2]>],
         dir: &Path,
     ) -> Result<PathBuf, ComponentError> {
+        let any_failed = outcomes.iter().any(|c| c.verdict == Verdict::Fail);
+        let all = matches!(self.pictures, Pictures::Always(_)) || !any_failed;
         let mut order: Vec<usize> = (0..outcomes.len())
-            .filter(|&k| {
-                matches!(self.pictures, Pictures::Always(_)) || outcomes[k].verdict == Verdict::Fail
-            })
+            .filter(|&k| all || outcomes[k].verdict == Verdict::Fail)
             .collect();
         order.sort_by(|&a, &b| outcomes[a].adjusted_p.total_cmp(&outcomes[b].adjusted_p));
         order.truncate(MAX_PICTURE_ROWS);

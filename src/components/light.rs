@@ -63,7 +63,7 @@ impl<S: EmitterSampling + ?Sized> Warp for LightWarp<'_, S> {
 }
 
 impl<S: EmitterSampling + ?Sized> LightWarp<'_, S> {
-    /// Whether `y` is the first point of the shape seen from `from` along its direction.
+    /// Whether no point of the shape lies between `from` and `y`.
     fn visible(&self, y: DVec3) -> bool {
         let d = y - self.from;
         let distance = d.length();
@@ -71,9 +71,11 @@ impl<S: EmitterSampling + ?Sized> LightWarp<'_, S> {
             origin: self.from,
             direction: d / distance,
         };
+        // Hidden only behind a strictly nearer point (a ray that grazes the rim and
+        // misses is not hidden).
         self.shape
-            .intersect(&ray, f64::INFINITY)
-            .is_some_and(|hit| hit.t >= distance * (1.0 - 1e-7))
+            .intersect(&ray, distance * (1.0 - 1e-7))
+            .is_none()
     }
 }
 
@@ -152,24 +154,37 @@ impl<'a> LightCheck<'a> {
         Ok(Domain::cone(axis, (1.1 * omc).min(1.0)))
     }
 
-    /// `∫ p_σ(y) |cos θ_y| / |x − y|² dA(y)` over the shape.
-    fn integral<S: EmitterSampling + ?Sized>(&self, sampling: &S) -> f64 {
+    /// `∫ p_σ dσ` and over what: `∫ p_σ(y) |cos θ_y| / |x − y|² dA(y)` in the shape's area
+    /// parameterisation when `from` sees all of a 33 × 33 grid of its points (a smooth
+    /// integrand), else `∫ p_σ dσ` over the cap in `(1 − cos θ, φ)` with `p_σ` at the first
+    /// point along each direction (smooth inside a sphere's exact cone).
+    fn integral<S: EmitterSampling + ?Sized>(&self, sampling: &S, domain: &Domain) -> (f64, &'static str) {
         let warp = LightWarp {
             sampling,
             shape: self.shape,
             from: self.from,
         };
+        let rule = Rule::new(16, 8);
+        let grid = (0..=32).flat_map(|i| (0..=32).map(move |j| DVec2::new(i as f64, j as f64) / 32.0));
+        let sees_all = grid
+            .map(|u| self.shape.sample_area(u.min(DVec2::splat(1.0 - 1e-12))).point)
+            .all(|y| warp.visible(y));
+        if !sees_all {
+            let s = domain.support();
+            return (
+                rule.integrate_2d(s.x, s.y, |q| pdf_in_q(&warp, domain, q)),
+                "the cap about the shape, by direction",
+            );
+        }
         let area_pdf = self.shape.pdf_area();
-        Rule::new(16, 8).integrate_2d([0.0, 1.0], [0.0, 1.0], |q| {
+        let integral = rule.integrate_2d([0.0, 1.0], [0.0, 1.0], |q| {
             let y = self.shape.sample_area(DVec2::new(q[0], q[1]));
             let d = y.point - self.from;
             let d2 = d.length_squared();
-            if !warp.visible(y.point) {
-                return 0.0;
-            }
             let cos = y.normal.dot(d).abs() / d2.sqrt();
             sampling.pdf(self.shape, self.from, y.point, y.normal) * cos / (d2 * area_pdf)
-        })
+        });
+        (integral, "the shape, by its area parameterisation")
     }
 
     /// Runs the three checks on `sampling`.
@@ -217,8 +232,18 @@ impl<'a> LightCheck<'a> {
             self.alpha,
         );
         let chi2 = chi_square_check(&cases, self.alpha, 1);
+        let (integral, over) = self.integral(sampling, &domain);
+        let mut normalisation = normalisation_check(integral, self.normalisation_tolerance, over);
+        if hidden > 0 && normalisation.verdict == Verdict::Fail {
+            normalisation.verdict = Verdict::Inconclusive;
+            normalisation.detail.push_str(
+                "; but the strategy samples points hidden from this point, whose density by direction is not p_σ at the first point: check from a point that sees the whole shape",
+            );
+        }
+        let consistency = self.consistency(sampling);
+        let checks = vec![chi2, normalisation, consistency];
         let mut pictures = Vec::new();
-        if let Some(dir) = self.pictures.folder(chi2.verdict == Verdict::Fail) {
+        if let Some(dir) = self.pictures.folder(checks.iter().any(|c| c.verdict == Verdict::Fail)) {
             let h = Histogram::new(&domain, &run.coordinates, |q| pdf_in_q(&warp, &domain, q));
             let rows = [Row {
                 label: format!("{name}: directions in the cap about the shape"),
@@ -226,15 +251,9 @@ impl<'a> LightCheck<'a> {
             }];
             pictures.push(picture::write(dir, &name, &rows)?);
         }
-        let normalisation = normalisation_check(
-            self.integral(sampling),
-            self.normalisation_tolerance,
-            "the shape's solid angle",
-        );
-        let consistency = self.consistency(sampling);
         Ok(ComponentReport {
             component: name,
-            checks: vec![chi2, normalisation, consistency],
+            checks,
             chi_square: cases,
             pictures,
         })

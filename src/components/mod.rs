@@ -56,9 +56,10 @@ use thiserror::Error;
 pub enum Pictures {
     /// Never.
     Never,
-    /// When the chi-square check fails, into this folder.
+    /// When any check fails, into this folder (the failing chi-square cases, or every
+    /// case when another check failed).
     OnFailure(PathBuf),
-    /// After every chi-square check, into this folder.
+    /// After every check, into this folder.
     Always(PathBuf),
 }
 

@@ -313,6 +313,7 @@ impl SamplerCheck {
         let mut checks = Vec::new();
         let mut chi_square = Vec::new();
         let mut pictures = Vec::new();
+        let mut drawn = None;
         for kind in &self.kinds {
             match kind {
                 CheckKind::ChiSquare => {
@@ -326,11 +327,8 @@ impl SamplerCheck {
                         &adjusted,
                         self.alpha,
                     );
-                    let check = chi_square_check(&cases, self.alpha, 1);
-                    if let Some(dir) = self.pictures.folder(check.verdict == Verdict::Fail) {
-                        pictures.push(self.picture(warp, &run.coordinates, dir)?);
-                    }
-                    checks.push(check);
+                    checks.push(chi_square_check(&cases, self.alpha, 1));
+                    drawn = Some(run.coordinates);
                     chi_square = cases;
                 }
                 CheckKind::Normalisation => checks.push(normalisation_check(
@@ -346,6 +344,10 @@ impl SamplerCheck {
                 )),
                 _ => {}
             }
+        }
+        let failed = checks.iter().any(|c| c.verdict == Verdict::Fail);
+        if let (Some(dir), Some(coordinates)) = (self.pictures.folder(failed), &drawn) {
+            pictures.push(self.picture(warp, coordinates, dir)?);
         }
         Ok(ComponentReport {
             component: self.name.clone(),
