@@ -66,7 +66,11 @@ fn bsdf_sampling_fits_its_pdf_by_chi_square() {
             .unwrap();
         println!("{report}");
         assert_eq!(report.chi_square.len(), 6);
-        assert_eq!(verdict(&report, CheckKind::ChiSquare), Verdict::Pass, "{report}");
+        assert_eq!(
+            verdict(&report, CheckKind::ChiSquare),
+            Verdict::Pass,
+            "{report}"
+        );
     }
 }
 
@@ -119,7 +123,10 @@ fn returned_value_and_pdf_match_evaluation() {
             .unwrap();
         assert!(report.passed(), "{report}");
         for kind in [CheckKind::SampleValue, CheckKind::PdfConsistency] {
-            assert!(report.check(kind).unwrap().figure.unwrap() < 1e-9, "{report}");
+            assert!(
+                report.check(kind).unwrap().figure.unwrap() < 1e-9,
+                "{report}"
+            );
         }
     }
 }

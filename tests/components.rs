@@ -9,8 +9,8 @@
 //! fixed seeds, so every verdict here is reproducible bit for bit.
 
 use furnace::components::{
-    sampler_from_fns, BsdfCheck, CheckKind, ComponentError, ComponentReport, Domain,
-    LightCheck, Pictures, SamplerCheck, Verdict,
+    sampler_from_fns, BsdfCheck, CheckKind, ComponentError, ComponentReport, Domain, LightCheck,
+    Pictures, SamplerCheck, Verdict,
 };
 use furnace::estimators::{BySolidAngle, EmitterSampling};
 use furnace::scene::bsdf::{Bsdf, BsdfSample, Transport};
@@ -326,7 +326,10 @@ fn my_bumped_diffuse_passes_and_claims_neither_energy_nor_reciprocity() {
     assert!(report.passed(), "{report}");
     assert_eq!(report.verdict_of(CheckKind::Adjointness), Verdict::Pass);
     assert_eq!(report.verdict_of(CheckKind::Energy), Verdict::NotApplicable);
-    assert_eq!(report.verdict_of(CheckKind::Reciprocity), Verdict::NotApplicable);
+    assert_eq!(
+        report.verdict_of(CheckKind::Reciprocity),
+        Verdict::NotApplicable
+    );
 }
 
 #[test]
@@ -436,8 +439,15 @@ fn sphere_sampling_in_its_cone_passes_and_by_area_is_inconclusive() {
         .check(&MyAreaSampling { converts: true })
         .unwrap();
     println!("{area}");
-    assert_eq!(area.verdict_of(CheckKind::ChiSquare), Verdict::Inconclusive, "{area}");
-    assert!(area.to_string().contains("hidden by the shape itself"), "{area}");
+    assert_eq!(
+        area.verdict_of(CheckKind::ChiSquare),
+        Verdict::Inconclusive,
+        "{area}"
+    );
+    assert!(
+        area.to_string().contains("hidden by the shape itself"),
+        "{area}"
+    );
 }
 
 #[test]
@@ -456,7 +466,13 @@ fn bad_settings_are_named() {
         .elevations_degrees(&[95.0])
         .check(&BumpedDiffuse::new(0.5, 0.0))
         .unwrap_err();
-    assert_eq!(e.to_string(), "elevations_degrees = 95 is outside [0, 89.9]");
+    assert_eq!(
+        e.to_string(),
+        "elevations_degrees = 95 is outside [0, 89.9]"
+    );
     let e = Domain::sphere().with_resolution([20, 41]).unwrap_err();
-    assert_eq!(e.to_string(), "resolution[0] = 20 is outside odd, in [3, 401]");
+    assert_eq!(
+        e.to_string(),
+        "resolution[0] = 20 is outside odd, in [3, 401]"
+    );
 }

@@ -38,7 +38,12 @@ impl WarpCase {
     }
 
     /// The public driver at the settings of these tests: 200 000 samples, α = 1e-4.
-    fn check(&self, seed: u64, kinds: &[CheckKind], test: &str) -> furnace::components::ComponentReport {
+    fn check(
+        &self,
+        seed: u64,
+        kinds: &[CheckKind],
+        test: &str,
+    ) -> furnace::components::ComponentReport {
         SamplerCheck::new(self.name, self.domain)
             .samples(CHI2_SAMPLES)
             .alpha(1e-4)
@@ -101,11 +106,7 @@ fn cases() -> Vec<WarpCase> {
             Domain::hemisphere(DVec3::Z),
         ),
         WarpCase::new("uniform sphere", UniformSphere, Domain::sphere()),
-        WarpCase::new(
-            "uniform cone",
-            cone,
-            Domain::cone(DVec3::Z, 0.3),
-        ),
+        WarpCase::new("uniform cone", cone, Domain::cone(DVec3::Z, 0.3)),
         WarpCase::new(
             "narrow uniform cone",
             narrow_cone,
@@ -117,7 +118,11 @@ fn cases() -> Vec<WarpCase> {
             Domain::cone(ssa.axis(), ssa.one_minus_cos_max()),
         ),
         WarpCase::new("uniform disk", disk(), Domain::disk(&disk())),
-        WarpCase::new("uniform triangle", triangle(), Domain::triangle(&triangle())),
+        WarpCase::new(
+            "uniform triangle",
+            triangle(),
+            Domain::triangle(&triangle()),
+        ),
         WarpCase::new(
             "uniform parallelogram",
             parallelogram(),
@@ -162,7 +167,7 @@ fn wrong_cases() -> Vec<WarpCase> {
                 warp: CosineHemisphere,
                 pdf: |w: &DVec3| if w.z > 0.0 { 0.5 / (PI * w.z) } else { 0.0 },
             },
-            hemi.clone(),
+            hemi,
         ),
         WarpCase::new(
             "uniform hemisphere with the cosine pdf",
@@ -260,7 +265,11 @@ fn every_sampler_fits_its_pdf_by_chi_square() {
     for case in cases() {
         let report = case.check(0xC0FFEE, &[CheckKind::ChiSquare], "samplers-fit");
         println!("{report}");
-        assert_eq!(verdict(&report, CheckKind::ChiSquare), Verdict::Pass, "{report}");
+        assert_eq!(
+            verdict(&report, CheckKind::ChiSquare),
+            Verdict::Pass,
+            "{report}"
+        );
     }
 }
 
@@ -275,7 +284,12 @@ fn chi_square_rejects_every_wrong_pdf() {
             "{}: the wrong pdf was accepted: {report}",
             case.name
         );
-        assert_eq!(report.pictures.len(), 1, "{}: no picture written", case.name);
+        assert_eq!(
+            report.pictures.len(),
+            1,
+            "{}: no picture written",
+            case.name
+        );
         assert!(report.pictures[0].exists());
     }
 }

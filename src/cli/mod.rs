@@ -3,6 +3,7 @@
 //! 2: bad input; 130: interrupted by Ctrl-C with no failure so far, partial report written).
 
 mod check;
+mod components;
 mod list;
 mod merge;
 mod progress;
@@ -98,6 +99,16 @@ pub enum Command {
         #[arg(long, default_value_t = 1e-4)]
         alpha: f64,
     },
+    /// Checks a shipped sampler (or a planted sibling) against its pdf: chi-square, ∫pdf = 1, pdf consistency.
+    #[command(
+        after_help = "Examples:\n  furnace check-sampler                        # lists the samplers\n  furnace check-sampler planted-half-domain     # fails; writes reports/components/planted-half-domain.svg\n\nExit status: 0 pass, 1 fail or inconclusive, 2 bad input."
+    )]
+    CheckSampler(components::ComponentArgs),
+    /// Checks a shipped BSDF (or a planted sibling): sampling, value, pdf, energy, reciprocity, adjointness.
+    #[command(
+        after_help = "Examples:\n  furnace check-bsdf                                           # lists the BSDFs\n  furnace check-bsdf planted-adjoint-without-shading-factor --pictures /tmp/p\n\nExit status: 0 pass, 1 fail or inconclusive, 2 bad input."
+    )]
+    CheckBsdf(components::ComponentArgs),
     /// Prints the JSON Schema of suite files (as committed in suites/suite.schema.json).
     #[command(after_help = "Example:\n  furnace schema > suites/suite.schema.json")]
     Schema,
@@ -130,6 +141,8 @@ pub fn main() -> ExitCode {
             file,
             alpha,
         } => check::check(expected, &file, alpha),
+        Command::CheckSampler(c) => components::check_sampler(c),
+        Command::CheckBsdf(c) => components::check_bsdf(c),
         Command::Schema => {
             print!("{}", crate::suite::schema_text());
             ExitCode::SUCCESS

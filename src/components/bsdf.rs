@@ -283,7 +283,10 @@ impl BsdfCheck {
             checks::adjointness(
                 bsdf,
                 self.adjoint_samples,
-                [stream_seed(self.seed, 1 << 20), stream_seed(self.seed, (1 << 20) + 1)],
+                [
+                    stream_seed(self.seed, 1 << 20),
+                    stream_seed(self.seed, (1 << 20) + 1),
+                ],
             )
         });
         if let Some((welch, _)) = &adjoint {
@@ -299,11 +302,19 @@ impl BsdfCheck {
             checks.push(chi_square_check(&chi_square, self.alpha, family));
         }
         if wants(CheckKind::Normalisation) {
-            checks.push(checks::normalisation(bsdf, &cases, self.normalisation_tolerance));
+            checks.push(checks::normalisation(
+                bsdf,
+                &cases,
+                self.normalisation_tolerance,
+            ));
         }
         if wants(CheckKind::SampleValue) || wants(CheckKind::PdfConsistency) {
-            let (value, pdf) =
-                checks::sample_value_and_pdf(bsdf, &cases, self.value_tolerance, self.pdf_tolerance);
+            let (value, pdf) = checks::sample_value_and_pdf(
+                bsdf,
+                &cases,
+                self.value_tolerance,
+                self.pdf_tolerance,
+            );
             if wants(CheckKind::SampleValue) {
                 checks.push(value);
             }
@@ -315,11 +326,17 @@ impl BsdfCheck {
             checks.push(checks::energy(bsdf, &given, self.energy_tolerance));
         }
         if wants(CheckKind::Reciprocity) {
-            checks.push(checks::reciprocity(bsdf, &given, self.reciprocity_tolerance));
+            checks.push(checks::reciprocity(
+                bsdf,
+                &given,
+                self.reciprocity_tolerance,
+            ));
         }
         if let Some((welch, means)) = adjoint {
             let adjusted_p = *adjusted.last().unwrap_or(&1.0);
-            checks.push(checks::adjointness_check(&welch, means, adjusted_p, self.alpha));
+            checks.push(checks::adjointness_check(
+                &welch, means, adjusted_p, self.alpha,
+            ));
         }
         let failed = checks.iter().any(|c| c.verdict == Verdict::Fail);
         let mut pictures = Vec::new();

@@ -80,11 +80,14 @@ pub(crate) fn sample_value_and_pdf<B: Bsdf + ?Sized>(
         for i in 0..64 {
             for j in 0..64 {
                 let u = DVec2::new((i as f64 + 0.5) / 64.0, (j as f64 + 0.5) / 64.0);
-                let Some(s) = bsdf.sample(given.direction, u, *mode) else { continue };
+                let Some(s) = bsdf.sample(given.direction, u, *mode) else {
+                    continue;
+                };
                 drawn += 1;
                 let f = bsdf.eval_pair(given.direction, s.direction, *mode);
                 let p = bsdf.pdf(given.direction, s.direction, *mode);
-                for (slot, returned, evaluated) in [(&mut value, s.value, f), (&mut pdf, s.pdf, p)] {
+                for (slot, returned, evaluated) in [(&mut value, s.value, f), (&mut pdf, s.pdf, p)]
+                {
                     let mut d = relative_difference(returned, evaluated);
                     if !d.is_finite() {
                         d = f64::INFINITY;
@@ -101,7 +104,8 @@ pub(crate) fn sample_value_and_pdf<B: Bsdf + ?Sized>(
             return Check {
                 kind,
                 verdict: Verdict::Inconclusive,
-                detail: "the BSDF returned no sample for any given direction: nothing to compare".into(),
+                detail: "the BSDF returned no sample for any given direction: nothing to compare"
+                    .into(),
                 p_value: None,
                 alpha: None,
                 figure: None,
@@ -300,7 +304,11 @@ fn fixed_direction(rng: &mut Pcg64) -> DVec3 {
 /// `⟨K f, g⟩` by radiance-mode sampling (`ωo` fixed, `ωi` sampled, weight value/pdf)
 /// against `⟨f, K* g⟩` by importance-mode sampling with the adjoint kernel
 /// `f_s*(ωo → ωi) = eval_adjoint(ωo, ωi)`, `n` independent samples each, Welch's test.
-pub(crate) fn adjointness<B: Bsdf + ?Sized>(bsdf: &B, n: usize, seeds: [u64; 2]) -> (WelchResult, [f64; 2]) {
+pub(crate) fn adjointness<B: Bsdf + ?Sized>(
+    bsdf: &B,
+    n: usize,
+    seeds: [u64; 2],
+) -> (WelchResult, [f64; 2]) {
     let (f, g) = test_functions();
     let mut k_side = Accumulator::new();
     let mut rng = Pcg64::seed_from_u64(seeds[0]);
@@ -332,7 +340,12 @@ pub(crate) fn adjointness<B: Bsdf + ?Sized>(bsdf: &B, n: usize, seeds: [u64; 2])
 }
 
 /// The adjointness [`Check`] from its test and its Holm-adjusted p-value.
-pub(crate) fn adjointness_check(welch: &WelchResult, means: [f64; 2], adjusted_p: f64, alpha: f64) -> Check {
+pub(crate) fn adjointness_check(
+    welch: &WelchResult,
+    means: [f64; 2],
+    adjusted_p: f64,
+    alpha: f64,
+) -> Check {
     let ok = adjusted_p > alpha && welch.non_finite == 0;
     let mut detail = format!(
         "⟨K f, g⟩ = {:.6} (radiance mode, f_s) vs ⟨f, K* g⟩ = {:.6} (importance mode, eval_adjoint): difference {:+.3e} ± {:.2e}, t = {:.2}, p = {:.2e} (adjusted {adjusted_p:.2e}) {} α = {alpha:e}",

@@ -65,7 +65,12 @@ impl Domain {
         )
     }
 
-    fn spherical(axis: DVec3, histogram_max: f64, support_max: f64, resolution: [usize; 2]) -> Self {
+    fn spherical(
+        axis: DVec3,
+        histogram_max: f64,
+        support_max: f64,
+        resolution: [usize; 2],
+    ) -> Self {
         Self {
             kind: Kind::Spherical {
                 frame: Frame::from_normal(axis.normalize()),

@@ -21,13 +21,18 @@ pub struct Histogram {
 impl Histogram {
     /// Bins `coordinates` and integrates `pdf_in_q` (a density in `dq₀ dq₁`) over every
     /// cell with a 4-point Gauss–Legendre rule on 2 × 2 panels per axis.
-    pub fn new(domain: &Domain, coordinates: &[[f64; 2]], pdf_in_q: impl Fn([f64; 2]) -> f64) -> Self {
+    pub fn new(
+        domain: &Domain,
+        coordinates: &[[f64; 2]],
+        pdf_in_q: impl Fn([f64; 2]) -> f64,
+    ) -> Self {
         let rect = domain.histogram();
         let [rx, ry] = domain.resolution();
         let (wx, wy) = (rect.x[1] - rect.x[0], rect.y[1] - rect.y[0]);
         let mut observed = vec![0.0; rx * ry];
         for q in coordinates {
-            let inside = q[0] >= rect.x[0] && q[0] <= rect.x[1] && q[1] >= rect.y[0] && q[1] <= rect.y[1];
+            let inside =
+                q[0] >= rect.x[0] && q[0] <= rect.x[1] && q[1] >= rect.y[0] && q[1] <= rect.y[1];
             if inside {
                 let ix = (((q[0] - rect.x[0]) / wx * rx as f64) as usize).min(rx - 1);
                 let iy = (((q[1] - rect.y[0]) / wy * ry as f64) as usize).min(ry - 1);

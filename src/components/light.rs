@@ -18,8 +18,8 @@ use super::quadrature::Rule;
 use super::report::{adjudicate, chi_square_check, holm_adjusted, RawCase};
 use super::sampler::{normalisation_check, pdf_in_q, run_case};
 use super::{
-    check_alpha, check_count, relative_difference, stream_seed, Check, CheckKind,
-    ComponentError, ComponentReport, Domain, Histogram, Pictures, Verdict,
+    check_alpha, check_count, relative_difference, stream_seed, Check, CheckKind, ComponentError,
+    ComponentReport, Domain, Histogram, Pictures, Verdict,
 };
 use crate::estimators::lights::EmitterSampling;
 use crate::scene::shape::Shape;
@@ -139,7 +139,14 @@ impl<'a> LightCheck<'a> {
         }
         let dirs: Vec<DVec3> = (0..=32)
             .flat_map(|i| (0..=32).map(move |j| DVec2::new(i as f64 / 32.0, j as f64 / 32.0)))
-            .map(|u| (self.shape.sample_area(u.min(DVec2::splat(1.0 - 1e-12))).point - self.from).normalize())
+            .map(|u| {
+                (self
+                    .shape
+                    .sample_area(u.min(DVec2::splat(1.0 - 1e-12)))
+                    .point
+                    - self.from)
+                    .normalize()
+            })
             .filter(|d| d.is_finite())
             .collect();
         let axis = dirs.iter().copied().sum::<DVec3>().normalize();
@@ -158,16 +165,25 @@ impl<'a> LightCheck<'a> {
     /// parameterisation when `from` sees all of a 33 × 33 grid of its points (a smooth
     /// integrand), else `∫ p_σ dσ` over the cap in `(1 − cos θ, φ)` with `p_σ` at the first
     /// point along each direction (smooth inside a sphere's exact cone).
-    fn integral<S: EmitterSampling + ?Sized>(&self, sampling: &S, domain: &Domain) -> (f64, &'static str) {
+    fn integral<S: EmitterSampling + ?Sized>(
+        &self,
+        sampling: &S,
+        domain: &Domain,
+    ) -> (f64, &'static str) {
         let warp = LightWarp {
             sampling,
             shape: self.shape,
             from: self.from,
         };
         let rule = Rule::new(16, 8);
-        let grid = (0..=32).flat_map(|i| (0..=32).map(move |j| DVec2::new(i as f64, j as f64) / 32.0));
+        let grid =
+            (0..=32).flat_map(|i| (0..=32).map(move |j| DVec2::new(i as f64, j as f64) / 32.0));
         let sees_all = grid
-            .map(|u| self.shape.sample_area(u.min(DVec2::splat(1.0 - 1e-12))).point)
+            .map(|u| {
+                self.shape
+                    .sample_area(u.min(DVec2::splat(1.0 - 1e-12)))
+                    .point
+            })
             .all(|y| warp.visible(y));
         if !sees_all {
             let s = domain.support();
@@ -243,7 +259,10 @@ impl<'a> LightCheck<'a> {
         let consistency = self.consistency(sampling);
         let checks = vec![chi2, normalisation, consistency];
         let mut pictures = Vec::new();
-        if let Some(dir) = self.pictures.folder(checks.iter().any(|c| c.verdict == Verdict::Fail)) {
+        if let Some(dir) = self
+            .pictures
+            .folder(checks.iter().any(|c| c.verdict == Verdict::Fail))
+        {
             let h = Histogram::new(&domain, &run.coordinates, |q| pdf_in_q(&warp, &domain, q));
             let rows = [Row {
                 label: format!("{name}: directions in the cap about the shape"),
@@ -263,7 +282,9 @@ impl<'a> LightCheck<'a> {
     fn consistency<S: EmitterSampling + ?Sized>(&self, sampling: &S) -> Check {
         let mut worst: Option<(f64, f64, f64)> = None;
         for u in super::sampler::uniforms(stream_seed(self.seed, 1), self.consistency_draws) {
-            let Some((p, pdf)) = sampling.sample(self.shape, self.from, u) else { continue };
+            let Some((p, pdf)) = sampling.sample(self.shape, self.from, u) else {
+                continue;
+            };
             let q = sampling.pdf(self.shape, self.from, p.point, p.normal);
             let mut d = relative_difference(pdf, q);
             if !d.is_finite() {

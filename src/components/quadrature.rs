@@ -37,7 +37,12 @@ impl Rule {
     }
 
     /// `∫∫ f` over `[x₀, x₁] × [y₀, y₁]`.
-    pub(crate) fn integrate_2d(&self, x: [f64; 2], y: [f64; 2], f: impl Fn([f64; 2]) -> f64) -> f64 {
+    pub(crate) fn integrate_2d(
+        &self,
+        x: [f64; 2],
+        y: [f64; 2],
+        f: impl Fn([f64; 2]) -> f64,
+    ) -> f64 {
         let (xs, ys) = (self.on(x[0], x[1]), self.on(y[0], y[1]));
         let mut sum = 0.0;
         for &(qx, wx) in &xs {

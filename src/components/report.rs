@@ -83,7 +83,10 @@ pub struct ChiSquareCase {
 pub(crate) enum RawCase {
     Tested(Chi2Report),
     /// Cannot be tested; `fail` when that is itself a defect.
-    Untestable { reason: String, fail: bool },
+    Untestable {
+        reason: String,
+        fail: bool,
+    },
 }
 
 /// Everything a component check found.
@@ -125,7 +128,8 @@ impl ComponentReport {
 
     /// The verdict of the check of `kind` (`NotApplicable` when it did not run).
     pub fn verdict_of(&self, kind: CheckKind) -> Verdict {
-        self.check(kind).map_or(Verdict::NotApplicable, |c| c.verdict)
+        self.check(kind)
+            .map_or(Verdict::NotApplicable, |c| c.verdict)
     }
 }
 
@@ -199,7 +203,10 @@ pub(crate) fn adjudicate(
 
 /// The chi-square [`Check`] of a family of cases.
 pub(crate) fn chi_square_check(cases: &[ChiSquareCase], alpha: f64, family: usize) -> Check {
-    let failed: Vec<&ChiSquareCase> = cases.iter().filter(|c| c.verdict == Verdict::Fail).collect();
+    let failed: Vec<&ChiSquareCase> = cases
+        .iter()
+        .filter(|c| c.verdict == Verdict::Fail)
+        .collect();
     let smallest = cases.iter().map(|c| c.adjusted_p).fold(1.0, f64::min);
     let level = format!(
         "α = {alpha:e} family-wise over {family} test{} (Holm)",

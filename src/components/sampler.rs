@@ -10,8 +10,8 @@
 use super::picture::{self, Row};
 use super::report::{adjudicate, chi_square_check, holm_adjusted, RawCase};
 use super::{
-    check_alpha, check_count, check_tolerance, relative_difference, stream_seed, Check,
-    CheckKind, ComponentError, ComponentReport, Domain, Histogram, Pictures, Verdict,
+    check_alpha, check_count, check_tolerance, relative_difference, stream_seed, Check, CheckKind,
+    ComponentError, ComponentReport, Domain, Histogram, Pictures, Verdict,
 };
 use crate::space::sample::{Sampled, Warp};
 use crate::space::Measure;
@@ -66,7 +66,11 @@ pub(crate) fn uniforms(seed: u64, n: usize) -> impl Iterator<Item = DVec2> {
 }
 
 /// The warp's density in `dq₀ dq₁` at `q`.
-pub(crate) fn pdf_in_q<W: Warp<Value = DVec3> + ?Sized>(warp: &W, domain: &Domain, q: [f64; 2]) -> f64 {
+pub(crate) fn pdf_in_q<W: Warp<Value = DVec3> + ?Sized>(
+    warp: &W,
+    domain: &Domain,
+    q: [f64; 2],
+) -> f64 {
     warp.pdf(&domain.point(q)) * domain.jacobian(q, warp.measure())
 }
 
@@ -363,7 +367,9 @@ impl SamplerCheck {
         coordinates: &[[f64; 2]],
         dir: &Path,
     ) -> Result<PathBuf, ComponentError> {
-        let h = Histogram::new(&self.domain, coordinates, |q| pdf_in_q(warp, &self.domain, q));
+        let h = Histogram::new(&self.domain, coordinates, |q| {
+            pdf_in_q(warp, &self.domain, q)
+        });
         picture::write(
             dir,
             &self.name,
