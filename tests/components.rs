@@ -205,6 +205,8 @@ struct BumpedDiffuse {
     pdf_factor: f64,
     /// Planted: `u₁/2` for `u₁`.
     half_domain: bool,
+    /// Planted: claims reciprocity and energy conservation whatever its shading normal.
+    overclaims: bool,
 }
 
 impl BumpedDiffuse {
@@ -215,6 +217,7 @@ impl BumpedDiffuse {
             forgets_adjoint_factor: false,
             pdf_factor: 1.0,
             half_domain: false,
+            overclaims: false,
         }
     }
     fn ratio(&self, w: DVec3) -> f64 {
@@ -272,7 +275,7 @@ impl Bsdf for BumpedDiffuse {
         }
     }
     fn is_reciprocal(&self) -> bool {
-        self.ns == DVec3::Z
+        self.overclaims || self.ns == DVec3::Z
     }
     fn conserves_energy(&self) -> bool {
         self.is_reciprocal()
@@ -365,6 +368,67 @@ fn my_diffuse_sampling_half_its_domain_fails() {
         .unwrap();
     assert_failed_with_picture(&report, CheckKind::ChiSquare);
     assert_eq!(report.verdict_of(CheckKind::Normalisation), Verdict::Pass);
+}
+
+#[test]
+fn my_bumped_diffuse_claiming_reciprocity_and_energy_conservation_fails_both() {
+    let mut bsdf = BumpedDiffuse::new(0.7, 0.5);
+    bsdf.overclaims = true;
+    let report = bsdf_check("my bumped diffuse, overclaiming")
+        .only(&[CheckKind::Energy, CheckKind::Reciprocity])
+        .check(&bsdf)
+        .unwrap();
+    println!("{report}");
+    assert_eq!(
+        report.verdict_of(CheckKind::Energy),
+        Verdict::Fail,
+        "{report}"
+    );
+    assert_eq!(
+        report.verdict_of(CheckKind::Reciprocity),
+        Verdict::Fail,
+        "{report}"
+    );
+    // The largest albedo on the grid, ρ |ωi·n_s| / |ωi·n_g| at θ = 75°, φ = 0°.
+    let rho = report.check(CheckKind::Energy).unwrap().figure.unwrap();
+    let wi = DVec3::new(75f64.to_radians().sin(), 0.0, 75f64.to_radians().cos());
+    assert!((rho - 0.7 * bsdf.ratio(wi)).abs() < 1e-9, "{report}");
+}
+
+#[test]
+fn too_few_samples_to_test_is_inconclusive_and_says_what_would_settle_it() {
+    let report = sampler_check("my phong lobe, 3 samples")
+        .samples(3)
+        .only(&[CheckKind::ChiSquare])
+        .check(&PhongLobe {
+            n: 4.0,
+            bug: LobeBug::None,
+        })
+        .unwrap();
+    println!("{report}");
+    assert_eq!(report.verdict(), Verdict::Inconclusive, "{report}");
+    assert!(
+        report.to_string().contains("more samples than 3"),
+        "{report}"
+    );
+    // The same 3 samples against a pdf that is zero where they land still fail.
+    let report = sampler_check("my phong lobe, 3 samples, half its pdf")
+        .samples(3)
+        .only(&[CheckKind::ChiSquare])
+        .check(&sampler_from_fns(
+            Measure::SolidAngle,
+            |u: DVec2| {
+                PhongLobe {
+                    n: 4.0,
+                    bug: LobeBug::None,
+                }
+                .sample(u)
+                .map(|s| (s.value, s.pdf))
+            },
+            |w: &DVec3| if w.z > 2.0 { 1.0 } else { 0.0 },
+        ))
+        .unwrap();
+    assert_eq!(report.verdict(), Verdict::Fail, "{report}");
 }
 
 // ---------------------------------------------------------------- light sampling

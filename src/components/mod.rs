@@ -24,6 +24,46 @@
 //! observed, expected and standardised residuals `(O − E)/√E` side by side, one row per
 //! failing given direction ([`Pictures`]).
 //!
+//! A BSDF of one's own, checked in a few lines (its twin with the pdf `1/(2π)` for `1/π`
+//! fails the chi-square and normalisation checks and draws its picture):
+//!
+//! ```
+//! use furnace::components::{BsdfCheck, Pictures};
+//! use furnace::scene::bsdf::{Bsdf, BsdfSample, Transport};
+//! use glam::{DVec2, DVec3};
+//! use std::f64::consts::PI;
+//!
+//! /// Lambertian, `f_s = ρ/π`, sampled cosine-weighted (`p⊥ = 1/π`) on the side of `given`.
+//! #[derive(Debug)]
+//! struct MyDiffuse { rho: f64, pdf: f64 }
+//!
+//! impl Bsdf for MyDiffuse {
+//!     fn eval(&self, wi: DVec3, wo: DVec3) -> f64 {
+//!         if wi.z * wo.z > 0.0 { self.rho / PI } else { 0.0 }
+//!     }
+//!     fn sample(&self, given: DVec3, u: DVec2, mode: Transport) -> Option<BsdfSample> {
+//!         let (r, phi) = (u.x.sqrt(), 2.0 * PI * u.y);
+//!         let z = (1.0 - u.x).max(0.0).sqrt().copysign(given.z);
+//!         let w = DVec3::new(r * phi.cos(), r * phi.sin(), z);
+//!         let pdf = self.pdf(given, w, mode);
+//!         (pdf > 0.0).then(|| BsdfSample { direction: w, value: self.eval_pair(given, w, mode), pdf })
+//!     }
+//!     fn pdf(&self, given: DVec3, w: DVec3, _mode: Transport) -> f64 {
+//!         if given.z * w.z > 0.0 { self.pdf } else { 0.0 }
+//!     }
+//!     fn albedo(&self, wi: DVec3) -> f64 { if wi.z != 0.0 { self.rho } else { 0.0 } }
+//!     fn is_reciprocal(&self) -> bool { true }
+//!     fn name(&self) -> &'static str { "my diffuse" }
+//! }
+//!
+//! let dir = std::env::temp_dir().join("furnace-doc-pictures");
+//! let check = BsdfCheck::new().pictures(Pictures::OnFailure(dir));
+//! let report = check.assert(&MyDiffuse { rho: 0.8, pdf: 1.0 / PI });
+//! println!("{report}");
+//! let twin = check.check(&MyDiffuse { rho: 0.8, pdf: 0.5 / PI }).unwrap();
+//! assert!(!twin.passed() && twin.pictures.len() == 1, "{twin}");
+//! ```
+//!
 //! Depends on [`crate::space`], [`crate::scene`], [`crate::stats`],
 //! [`crate::estimators::lights`] and [`crate::gate::Verdict`].
 

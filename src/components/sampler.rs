@@ -90,14 +90,17 @@ pub(crate) fn run_case<W: Warp<Value = DVec3> + ?Sized>(
     seed: u64,
     alpha: f64,
 ) -> CaseRun {
-    let mut declined = 0;
+    let (mut declined, mut impossible) = (0, 0);
     let coordinates: Vec<[f64; 2]> = uniforms(seed, samples)
         .filter_map(|u| {
             let s = warp.sample(u);
             declined += usize::from(s.is_none());
             s
         })
-        .map(|s| domain.coordinates(s.value))
+        .map(|s| {
+            impossible += usize::from(warp.pdf(&s.value) == 0.0);
+            domain.coordinates(s.value)
+        })
         .collect();
     let config = Chi2Config {
         resolution: domain.resolution(),
@@ -117,9 +120,16 @@ pub(crate) fn run_case<W: Warp<Value = DVec3> + ?Sized>(
             reason: format!("the pdf is invalid in the parameterisation (q₀, q₁): {e}"),
             fail: true,
         },
+        Err(Chi2Error::TooFewBins(_)) if impossible > 0 => RawCase::Untestable {
+            reason: format!(
+                "{impossible} of {} samples landed where pdf() is 0",
+                coordinates.len()
+            ),
+            fail: true,
+        },
         Err(Chi2Error::TooFewBins(k)) => RawCase::Untestable {
             reason: format!(
-                "only {k} bin(s) of expected count ≥ 5 after pooling: more samples than {} or a finer histogram would settle it",
+                "only {k} bin(s) of expected count ≥ 5 after pooling: more samples than {} (or a coarser histogram) would settle it",
                 coordinates.len()
             ),
             fail: false,
