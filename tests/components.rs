@@ -371,6 +371,22 @@ fn my_diffuse_sampling_half_its_domain_fails() {
 }
 
 #[test]
+fn whole_sphere_histograms_pass_my_diffuse_and_fail_its_half_domain_twin() {
+    let check = bsdf_check("my flat diffuse, whole sphere")
+        .whole_sphere(true)
+        .only(&[CheckKind::ChiSquare]);
+    let good = check.check(&BumpedDiffuse::new(0.8, 0.0)).unwrap();
+    assert!(good.passed(), "{good}");
+    let mut bsdf = BumpedDiffuse::new(0.8, 0.0);
+    bsdf.half_domain = true;
+    let bad = check
+        .name("my flat diffuse, whole sphere, half the azimuths")
+        .check(&bsdf)
+        .unwrap();
+    assert_failed_with_picture(&bad, CheckKind::ChiSquare);
+}
+
+#[test]
 fn my_bumped_diffuse_claiming_reciprocity_and_energy_conservation_fails_both() {
     let mut bsdf = BumpedDiffuse::new(0.7, 0.5);
     bsdf.overclaims = true;

@@ -74,6 +74,7 @@ pub struct BsdfCheck {
     reciprocity_tolerance: f64,
     pictures: Pictures,
     kinds: Vec<CheckKind>,
+    whole_sphere: bool,
 }
 
 impl Default for BsdfCheck {
@@ -109,6 +110,22 @@ impl BsdfCheck {
                 CheckKind::Reciprocity,
                 CheckKind::Adjointness,
             ],
+            whole_sphere: false,
+        }
+    }
+    /// Histograms over the whole sphere of directions (for BSDFs that transmit) instead
+    /// of the hemisphere of the given direction (19 × 39 cells to `1 − cos θ = 1.9`).
+    pub fn whole_sphere(mut self, yes: bool) -> Self {
+        self.whole_sphere = yes;
+        self
+    }
+    /// The chi-square domain for the given direction `g`.
+    fn domain_of(&self, g: DVec3) -> Domain {
+        let axis = DVec3::Z * g.z.signum();
+        if self.whole_sphere {
+            Domain::sphere_about(axis)
+        } else {
+            Domain::hemisphere(axis)
         }
     }
     /// The name in reports and picture files (default: [`Bsdf::name`]).
@@ -247,7 +264,6 @@ impl BsdfCheck {
             .flat_map(|&m| given.iter().map(move |g| (g.clone(), m)))
             .collect();
         let wants = |k: CheckKind| self.kinds.contains(&k);
-        let domain_of = |g: &Given| Domain::hemisphere(DVec3::Z * g.direction.z.signum());
 
         // The statistical family: chi-square cases, then adjointness.
         let mut raw = Vec::new();
@@ -262,7 +278,7 @@ impl BsdfCheck {
                 };
                 let run = run_case(
                     &warp,
-                    &domain_of(g),
+                    &self.domain_of(g.direction),
                     self.samples,
                     stream_seed(self.seed, k as u64),
                     self.alpha,
@@ -376,7 +392,7 @@ impl BsdfCheck {
             .iter()
             .map(|&k| {
                 let (g, mode) = &cases[k];
-                let domain = Domain::hemisphere(DVec3::Z * g.direction.z.signum());
+                let domain = self.domain_of(g.direction);
                 let warp = BsdfWarp {
                     bsdf,
                     given: g.direction,

@@ -51,7 +51,12 @@ impl Domain {
 
     /// The whole sphere of directions (about `z`, 21 × 41 cells).
     pub fn sphere() -> Self {
-        Self::spherical(DVec3::Z, 2.0, 2.0, [21, 41])
+        Self::sphere_about(DVec3::Z)
+    }
+
+    /// The whole sphere of directions, `θ` measured from `axis` (21 × 41 cells).
+    pub fn sphere_about(axis: DVec3) -> Self {
+        Self::spherical(axis, 2.0, 2.0, [21, 41])
     }
 
     /// The cap `1 − cos θ ≤ one_minus_cos_max` about `axis` (histogram to 1.4 times the
