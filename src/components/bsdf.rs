@@ -11,7 +11,7 @@
 
 use super::bsdf_checks::{self as checks, Given};
 use super::picture::{self, Row};
-use super::report::{adjudicate, chi_square_check, holm_adjusted, RawCase};
+use super::report::{adjudicate, chi_square_check, holm_adjusted, picture_title, RawCase};
 use super::sampler::{pdf_in_q, run_case};
 use super::{
     check_alpha, check_count, check_tolerance, stream_seed, CheckKind, ComponentError,
@@ -358,7 +358,15 @@ impl BsdfCheck {
         let mut pictures = Vec::new();
         if let Some(dir) = self.pictures.folder(failed) {
             if !chi_square.is_empty() {
-                let path = self.picture(bsdf, &name, &cases, &chi_square, &coordinates, dir)?;
+                let title = picture_title(&name, &checks);
+                let path = self.picture(
+                    bsdf,
+                    (&name, &title),
+                    &cases,
+                    &chi_square,
+                    &coordinates,
+                    dir,
+                )?;
                 pictures.push(path);
             }
         }
@@ -375,7 +383,7 @@ impl BsdfCheck {
     fn picture<B: Bsdf + ?Sized>(
         &self,
         bsdf: &B,
-        name: &str,
+        (name, title): (&str, &str),
         cases: &[(Given, Transport)],
         outcomes: &[super::ChiSquareCase],
         coordinates: &[Vec<[f64; 2]>],
@@ -412,7 +420,7 @@ impl BsdfCheck {
                 histogram: h,
             })
             .collect();
-        picture::write(dir, name, &rows)
+        picture::write(dir, name, title, &rows)
     }
 
     /// [`BsdfCheck::check`] for `cargo test`: panics with the report unless no check

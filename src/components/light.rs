@@ -15,7 +15,7 @@
 
 use super::picture::{self, Row};
 use super::quadrature::Rule;
-use super::report::{adjudicate, chi_square_check, holm_adjusted, RawCase};
+use super::report::{adjudicate, chi_square_check, holm_adjusted, picture_title, RawCase};
 use super::sampler::{normalisation_check, pdf_in_q, run_case};
 use super::{
     check_alpha, check_count, relative_difference, stream_seed, Check, CheckKind, ComponentError,
@@ -268,7 +268,12 @@ impl<'a> LightCheck<'a> {
                 label: format!("{name}: directions in the cap about the shape"),
                 histogram: &h,
             }];
-            pictures.push(picture::write(dir, &name, &rows)?);
+            pictures.push(picture::write(
+                dir,
+                &name,
+                &picture_title(&name, &checks),
+                &rows,
+            )?);
         }
         Ok(ComponentReport {
             component: name,

@@ -193,15 +193,20 @@ pub(crate) fn slug(name: &str) -> String {
     }
 }
 
-/// Draws the rows and writes them to `dir/<slug>.svg` atomically (a temporary file in
-/// the same folder, then renamed).
-pub(crate) fn write(dir: &Path, name: &str, rows: &[Row]) -> Result<PathBuf, ComponentError> {
+/// Draws the rows under `title` and writes them to `dir/<slug of name>.svg` atomically (a
+/// temporary file in the same folder, then renamed).
+pub(crate) fn write(
+    dir: &Path,
+    name: &str,
+    title: &str,
+    rows: &[Row],
+) -> Result<PathBuf, ComponentError> {
     let path = dir.join(format!("{}.svg", slug(name)));
     let fail = |message: String| ComponentError::Picture {
         path: path.clone(),
         message,
     };
-    let text = svg(name, rows).map_err(fail)?;
+    let text = svg(title, rows).map_err(fail)?;
     std::fs::create_dir_all(dir).map_err(|e| fail(e.to_string()))?;
     let tmp = dir.join(format!(".{}.{}.tmp", slug(name), std::process::id()));
     let mut file = std::fs::File::create(&tmp).map_err(|e| fail(e.to_string()))?;

@@ -146,6 +146,20 @@ impl fmt::Display for ComponentReport {
     }
 }
 
+/// A picture's title: the component, its verdict and the checks that failed.
+pub(crate) fn picture_title(name: &str, checks: &[Check]) -> String {
+    let failed: Vec<&str> = checks
+        .iter()
+        .filter(|c| c.verdict == Verdict::Fail)
+        .map(|c| c.kind.name())
+        .collect();
+    if failed.is_empty() {
+        format!("{name}: no check failed")
+    } else {
+        format!("{name}: FAIL ({})", failed.join(", "))
+    }
+}
+
 /// Holm over `p` at `alpha`; the adjusted p-values (empty in, empty out).
 pub(crate) fn holm_adjusted(p: &[f64], alpha: f64) -> Vec<f64> {
     if p.is_empty() {

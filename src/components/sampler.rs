@@ -361,7 +361,8 @@ impl SamplerCheck {
         }
         let failed = checks.iter().any(|c| c.verdict == Verdict::Fail);
         if let (Some(dir), Some(coordinates)) = (self.pictures.folder(failed), &drawn) {
-            pictures.push(self.picture(warp, coordinates, dir)?);
+            let title = super::report::picture_title(&self.name, &checks);
+            pictures.push(self.picture(warp, coordinates, dir, &title)?);
         }
         Ok(ComponentReport {
             component: self.name.clone(),
@@ -376,6 +377,7 @@ impl SamplerCheck {
         warp: &W,
         coordinates: &[[f64; 2]],
         dir: &Path,
+        title: &str,
     ) -> Result<PathBuf, ComponentError> {
         let h = Histogram::new(&self.domain, coordinates, |q| {
             pdf_in_q(warp, &self.domain, q)
@@ -383,6 +385,7 @@ impl SamplerCheck {
         picture::write(
             dir,
             &self.name,
+            title,
             &[Row {
                 label: format!("{}: {} samples", self.name, coordinates.len()),
                 histogram: &h,
