@@ -6,6 +6,9 @@
 //! ```text
 //! SamplerCheck::new("my cosine sampler", Domain::hemisphere(DVec3::Z)).assert(&sampler)
 //! ```
+//!
+//! A sampler that returns no value for some `u` is tested on the values it returns (the
+//! report counts the declined draws): its pdf must then be the density of those values.
 
 use super::picture::{self, Row};
 use super::report::{adjudicate, chi_square_check, holm_adjusted, RawCase};
