@@ -211,7 +211,9 @@ fn pictures(dir: Option<PathBuf>, always: bool) -> Pictures {
 
 /// Prints the report; 0 when it passed, 1 otherwise.
 fn finish(report: ComponentReport) -> ExitCode {
-    println!("{report}");
+    use std::io::Write;
+    // A closed pipe (`| head`) is not an error of the check.
+    let _ = writeln!(std::io::stdout(), "{report}");
     match report.verdict() {
         Verdict::Pass | Verdict::NotApplicable => ExitCode::SUCCESS,
         Verdict::Fail | Verdict::Inconclusive => ExitCode::from(1),

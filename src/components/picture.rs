@@ -16,6 +16,8 @@ pub(crate) struct Row<'a> {
 const PANEL: (u32, u32) = (360, 300);
 const LABEL_HEIGHT: u32 = 28;
 const TITLE_HEIGHT: u32 = 40;
+/// Height of the colour bar under each panel.
+const BAR_HEIGHT: u32 = 22;
 
 /// Linear interpolation through colour stops (`t ∈ [0, 1]`).
 fn ramp(stops: &[(f64, [u8; 3])], t: f64) -> RGBColor {
@@ -65,6 +67,7 @@ const IMPOSSIBLE: RGBColor = RGBColor(255, 0, 255);
 pub(crate) fn svg(title: &str, rows: &[Row]) -> Result<String, String> {
     let width = 3 * PANEL.0;
     let height = TITLE_HEIGHT + rows.len().max(1) as u32 * (PANEL.1 + LABEL_HEIGHT);
+    debug_assert!(BAR_HEIGHT < PANEL.1);
     let mut out = String::new();
     draw(&mut out, (width, height), title, rows).map_err(|e| e.to_string())?;
     Ok(out)
@@ -130,7 +133,15 @@ fn draw(
                     }
                 }
             };
-            heatmap(panel, &caption, h, colour)?;
+            let (chart_area, bar_area) = panel.split_vertically(PANEL.1 - BAR_HEIGHT);
+            heatmap(&chart_area, &caption, h, colour)?;
+            let (low, high, scale_colour): (String, String, fn(f64) -> RGBColor) = match k {
+                0 | 1 => ("0".into(), format!("{top:.0}"), counts_colour),
+                _ => (format!("−{scale:.1}"), format!("+{scale:.1}"), |t| {
+                    residual_colour(2.0 * t - 1.0)
+                }),
+            };
+            colour_bar(&bar_area, &low, &high, scale_colour)?;
         }
     }
     root.present()?;
@@ -172,6 +183,28 @@ fn heatmap(
             colour(i).filled(),
         )
     }))?;
+    Ok(())
+}
+
+/// A horizontal colour bar from `low` to `high` (`colour` of `t ∈ [0, 1]`).
+fn colour_bar(
+    area: &DrawingArea<SVGBackend, plotters::coord::Shift>,
+    low: &str,
+    high: &str,
+    colour: fn(f64) -> RGBColor,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let (w, _) = area.dim_in_pixel();
+    let (x0, x1) = (50i32, w as i32 - 50);
+    let steps = 48;
+    for i in 0..steps {
+        let a = x0 + (x1 - x0) * i / steps;
+        let b = x0 + (x1 - x0) * (i + 1) / steps;
+        let t = (i as f64 + 0.5) / steps as f64;
+        area.draw(&Rectangle::new([(a, 3), (b, 13)], colour(t).filled()))?;
+    }
+    let font = ("sans-serif", 11).into_font();
+    area.draw(&Text::new(low.to_owned(), (x0 - 40, 3), font.clone()))?;
+    area.draw(&Text::new(high.to_owned(), (x1 + 4, 3), font))?;
     Ok(())
 }
 
