@@ -21,9 +21,13 @@ fn check_sampler_passes_a_shipped_sampler_and_fails_its_planted_sibling() {
         "{out}"
     );
     assert!(
-        !dir.join("pics").exists(),
+        !dir.join("pics/cosine-hemisphere.svg").exists(),
         "a passing sampler drew a picture"
     );
+    let json = read_json(&dir.join("pics/cosine-hemisphere.json"));
+    assert_eq!(json["component"], "cosine-hemisphere");
+    assert_eq!(json["checks"][0]["kind"], "chi_square");
+    assert_eq!(json["checks"][0]["verdict"], "pass");
 
     let o = furnace(
         &dir,
@@ -37,6 +41,9 @@ fn check_sampler_passes_a_shipped_sampler_and_fails_its_planted_sibling() {
         "{out}"
     );
     assert!(out.contains("normalisation: FAIL: ∫ pdf = 0.75"), "{out}");
+    let json = read_json(&dir.join("pics/planted-pdf-factor.json"));
+    assert_eq!(json["checks"][1]["verdict"], "fail");
+    assert!((json["checks"][1]["figure"].as_f64().unwrap() - 0.75).abs() < 1e-9);
     let svg = std::fs::read_to_string(dir.join("pics/planted-pdf-factor.svg")).unwrap();
     assert!(
         svg.starts_with("<svg") && svg.contains("(O − E)/√E"),

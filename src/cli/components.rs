@@ -11,7 +11,7 @@ use crate::space::sample::{
     UniformParallelogram, UniformSphere, UniformTriangle, Warp,
 };
 use glam::DVec3;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 type BoxedWarp = Box<dyn Warp<Value = DVec3>>;
@@ -199,9 +199,14 @@ fn listing<'a>(entries: impl Iterator<Item = (&'a str, &'a str)>) -> String {
     entries.map(|(n, a)| format!("  {n:<40} {a}\n")).collect()
 }
 
+/// The output folder: `--pictures DIR` or `reports/components`.
+fn folder(dir: &Option<PathBuf>) -> PathBuf {
+    dir.clone()
+        .unwrap_or_else(|| PathBuf::from("reports/components"))
+}
+
 /// Where and when pictures go.
-fn pictures(dir: Option<PathBuf>, always: bool) -> Pictures {
-    let dir = dir.unwrap_or_else(|| PathBuf::from("reports/components"));
+fn pictures(dir: PathBuf, always: bool) -> Pictures {
     if always {
         Pictures::Always(dir)
     } else {
@@ -209,11 +214,17 @@ fn pictures(dir: Option<PathBuf>, always: bool) -> Pictures {
     }
 }
 
-/// Prints the report; 0 when it passed, 1 otherwise.
-fn finish(report: ComponentReport) -> ExitCode {
+/// Prints the report and writes it as `<dir>/<name>.json`; 0 when it passed, 1 when it
+/// failed or was inconclusive, 2 when the report cannot be written.
+fn finish(report: ComponentReport, dir: &Path) -> ExitCode {
     use std::io::Write;
+    let path = dir.join(format!("{}.json", report.file_stem()));
+    let json = serde_json::to_string_pretty(&report).expect("a report serialises");
+    if let Err(e) = crate::report::write_atomically(&path, json.as_bytes()) {
+        return super::bad_input(format!("cannot write {}: {e}", path.display()));
+    }
     // A closed pipe (`| head`) is not an error of the check.
-    let _ = writeln!(std::io::stdout(), "{report}");
+    let _ = writeln!(std::io::stdout(), "{report}\n  report: {}", path.display());
     match report.verdict() {
         Verdict::Pass | Verdict::NotApplicable => ExitCode::SUCCESS,
         Verdict::Fail | Verdict::Inconclusive => ExitCode::from(1),
@@ -225,7 +236,7 @@ fn finish(report: ComponentReport) -> ExitCode {
 pub struct ComponentArgs {
     /// The component (omit it for the list).
     pub name: Option<String>,
-    /// Folder of the pictures [default: reports/components].
+    /// Folder of the report (<name>.json) and the pictures [default: reports/components].
     #[arg(long)]
     pub pictures: Option<PathBuf>,
     /// Write the pictures even when every check passes.
@@ -250,13 +261,14 @@ pub fn check_sampler(args: ComponentArgs) -> ExitCode {
         ));
     };
     let (domain, warp) = (entry.make)();
-    let mut check = SamplerCheck::new(entry.name, domain)
-        .pictures(pictures(args.pictures, args.always_pictures));
+    let dir = folder(&args.pictures);
+    let mut check =
+        SamplerCheck::new(entry.name, domain).pictures(pictures(dir.clone(), args.always_pictures));
     if let Some(seed) = args.seed {
         check = check.seed(seed);
     }
     match check.check(warp.as_ref()) {
-        Ok(report) => finish(report),
+        Ok(report) => finish(report, &dir),
         Err(e) => super::bad_input(e),
     }
 }
@@ -273,15 +285,16 @@ pub fn check_bsdf(args: ComponentArgs) -> ExitCode {
         return super::bad_input(format!("unknown BSDF {name:?}; the BSDFs are:\n{list}"));
     };
     let bsdf = (entry.make)();
+    let dir = folder(&args.pictures);
     let mut check = BsdfCheck::new()
         .name(entry.name)
         .azimuths_degrees(entry.azimuths)
-        .pictures(pictures(args.pictures, args.always_pictures));
+        .pictures(pictures(dir.clone(), args.always_pictures));
     if let Some(seed) = args.seed {
         check = check.seed(seed);
     }
     match check.check(bsdf.as_ref()) {
-        Ok(report) => finish(report),
+        Ok(report) => finish(report, &dir),
         Err(e) => super::bad_input(e),
     }
 }

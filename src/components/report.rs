@@ -126,6 +126,12 @@ impl ComponentReport {
         self.checks.iter().find(|c| c.kind == kind)
     }
 
+    /// The file stem of this component's picture and report: its name in lower-case ASCII
+    /// words joined by `-`.
+    pub fn file_stem(&self) -> String {
+        super::picture::slug(&self.component)
+    }
+
     /// The verdict of the check of `kind` (`NotApplicable` when it did not run).
     pub fn verdict_of(&self, kind: CheckKind) -> Verdict {
         self.check(kind)
