@@ -9,8 +9,8 @@
 //! fixed seeds, so every verdict here is reproducible bit for bit.
 
 use furnace::components::{
-    sampler_from_fns, BsdfCheck, CheckKind, ComponentError, ComponentReport, Domain, LightCheck,
-    Pictures, SamplerCheck, Verdict,
+    bsdf_from_fns, sampler_from_fns, BsdfCheck, CheckKind, ComponentError, ComponentReport, Domain,
+    LightCheck, Pictures, SamplerCheck, Verdict,
 };
 use furnace::estimators::{BySolidAngle, EmitterSampling};
 use furnace::scene::bsdf::{Bsdf, BsdfSample, Transport};
@@ -384,6 +384,42 @@ fn whole_sphere_histograms_pass_my_diffuse_and_fail_its_half_domain_twin() {
         .check(&bsdf)
         .unwrap();
     assert_failed_with_picture(&bad, CheckKind::ChiSquare);
+}
+
+/// A Lambertian of albedo 0.8 as three closures, with its pdf scaled by `k`.
+fn diffuse_from_closures(k: f64) -> impl Bsdf {
+    let pdf = move |given: DVec3, w: DVec3, _: Transport| {
+        if given.z * w.z > 0.0 {
+            k / PI
+        } else {
+            0.0
+        }
+    };
+    bsdf_from_fns(
+        |wi: DVec3, wo: DVec3| if wi.z * wo.z > 0.0 { 0.8 / PI } else { 0.0 },
+        move |given: DVec3, u: DVec2, mode: Transport| {
+            let (r, phi) = (u.x.sqrt(), 2.0 * PI * u.y);
+            let z = (1.0 - u.x).max(0.0).sqrt().copysign(given.z);
+            let w = DVec3::new(r * phi.cos(), r * phi.sin(), z);
+            Some((w, pdf(given, w, mode)))
+        },
+        pdf,
+    )
+    .reciprocal()
+    .conserving_energy()
+}
+
+#[test]
+fn a_bsdf_from_closures_passes_and_its_pdf_factor_twin_fails() {
+    let good = bsdf_check("diffuse from closures")
+        .check(&diffuse_from_closures(1.0))
+        .unwrap();
+    assert!(good.passed(), "{good}");
+    let bad = bsdf_check("diffuse from closures, pdf × 1.25")
+        .check(&diffuse_from_closures(1.25))
+        .unwrap();
+    assert_failed_with_picture(&bad, CheckKind::ChiSquare);
+    assert_eq!(bad.verdict_of(CheckKind::Normalisation), Verdict::Fail);
 }
 
 #[test]

@@ -69,6 +69,7 @@
 
 mod bsdf;
 mod bsdf_checks;
+mod closures;
 mod domain;
 mod histogram;
 mod light;
@@ -79,6 +80,7 @@ mod report;
 mod sampler;
 
 pub use bsdf::BsdfCheck;
+pub use closures::{bsdf_from_fns, FnBsdf};
 pub use domain::Domain;
 pub use histogram::Histogram;
 pub use light::LightCheck;
