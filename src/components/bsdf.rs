@@ -10,9 +10,9 @@
 //! to α. The other checks are deterministic, with stated tolerances.
 
 use super::bsdf_checks::{self as checks, Given};
+use super::driver::{pdf_in_q, run_case};
 use super::picture::{self, Row};
 use super::report::{adjudicate, chi_square_check, holm_adjusted, picture_title, RawCase};
-use super::sampler::{pdf_in_q, run_case};
 use super::{
     check_alpha, check_count, check_tolerance, stream_seed, CheckKind, ComponentError,
     ComponentReport, Domain, Histogram, Pictures, Verdict,
@@ -194,47 +194,7 @@ impl BsdfCheck {
 
     /// The given directions of the grid.
     fn grid(&self) -> Result<Vec<Given>, ComponentError> {
-        let directions = match &self.given {
-            Some(d) => d.clone(),
-            None => {
-                let mut d = Vec::new();
-                for &theta in &self.elevations {
-                    if !(0.0..=89.9).contains(&theta) {
-                        return Err(ComponentError::OutOfRange {
-                            field: "elevations_degrees",
-                            value: theta.to_string(),
-                            allowed: "[0, 89.9]",
-                        });
-                    }
-                    let azimuths = if theta == 0.0 {
-                        &self.azimuths[..self.azimuths.len().min(1)]
-                    } else {
-                        &self.azimuths[..]
-                    };
-                    for &phi in azimuths {
-                        let (t, p) = (theta.to_radians(), phi.to_radians());
-                        d.push(DVec3::new(t.sin() * p.cos(), t.sin() * p.sin(), t.cos()));
-                    }
-                }
-                d
-            }
-        };
-        if directions.is_empty() {
-            return Err(ComponentError::OutOfRange {
-                field: "given directions",
-                value: "none".into(),
-                allowed: "at least one elevation and one azimuth",
-            });
-        }
-        for (index, w) in directions.iter().enumerate() {
-            if !(w.is_finite() && (w.length() - 1.0).abs() < 1e-9 && w.z != 0.0) {
-                return Err(ComponentError::GivenDirection {
-                    index,
-                    direction: format!("{w}"),
-                });
-            }
-        }
-        Ok(directions.into_iter().map(Given::new).collect())
+        checks::grid(self.given.as_deref(), &self.elevations, &self.azimuths)
     }
 
     fn validate(&self) -> Result<(), ComponentError> {
@@ -296,7 +256,7 @@ impl BsdfCheck {
             }
         }
         let adjoint = wants(CheckKind::Adjointness).then(|| {
-            checks::adjointness(
+            super::adjoint::adjointness(
                 bsdf,
                 self.adjoint_samples,
                 [
@@ -350,7 +310,7 @@ impl BsdfCheck {
         }
         if let Some((welch, means)) = adjoint {
             let adjusted_p = *adjusted.last().unwrap_or(&1.0);
-            checks.push(checks::adjointness_check(
+            checks.push(super::adjoint::adjointness_check(
                 &welch, means, adjusted_p, self.alpha,
             ));
         }

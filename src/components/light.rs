@@ -13,10 +13,10 @@
 //! is inconclusive, and should be checked from where `x` sees every point (a planar
 //! shape, or a sphere sampled in its cone).
 
+use super::driver::{normalisation_check, pdf_in_q, run_case};
 use super::picture::{self, Row};
 use super::quadrature::Rule;
 use super::report::{adjudicate, chi_square_check, holm_adjusted, picture_title, RawCase};
-use super::sampler::{normalisation_check, pdf_in_q, run_case};
 use super::{
     check_alpha, check_count, relative_difference, stream_seed, Check, CheckKind, ComponentError,
     ComponentReport, Domain, Histogram, Pictures, Verdict,
@@ -225,7 +225,7 @@ impl<'a> LightCheck<'a> {
             from: self.from,
         };
         let mut run = run_case(&warp, &domain, self.samples, self.seed, self.alpha);
-        let hidden = super::sampler::uniforms(self.seed, self.samples)
+        let hidden = super::driver::uniforms(self.seed, self.samples)
             .filter_map(|u| sampling.sample(self.shape, self.from, u))
             .filter(|(p, _)| !warp.visible(p.point))
             .count();
@@ -286,7 +286,7 @@ impl<'a> LightCheck<'a> {
     /// The returned pdf against [`EmitterSampling::pdf`] at the returned point.
     fn consistency<S: EmitterSampling + ?Sized>(&self, sampling: &S) -> Check {
         let mut worst: Option<(f64, f64, f64)> = None;
-        for u in super::sampler::uniforms(stream_seed(self.seed, 1), self.consistency_draws) {
+        for u in super::driver::uniforms(stream_seed(self.seed, 1), self.consistency_draws) {
             let Some((p, pdf)) = sampling.sample(self.shape, self.from, u) else {
                 continue;
             };

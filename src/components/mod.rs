@@ -67,10 +67,12 @@
 //! Depends on [`crate::space`], [`crate::scene`], [`crate::stats`],
 //! [`crate::estimators::lights`] and [`crate::gate::Verdict`].
 
+mod adjoint;
 mod bsdf;
 mod bsdf_checks;
 mod closures;
 mod domain;
+mod driver;
 mod histogram;
 mod light;
 mod picture;

@@ -10,18 +10,16 @@
 //! A sampler that returns no value for some `u` is tested on the values it returns (the
 //! report counts the declined draws): its pdf must then be the density of those values.
 
+use super::driver::{consistency_check, normalisation_check, pdf_in_q, pdf_integral, run_case};
 use super::picture::{self, Row};
 use super::report::{adjudicate, chi_square_check, holm_adjusted, RawCase};
 use super::{
-    check_alpha, check_count, check_tolerance, relative_difference, stream_seed, Check, CheckKind,
-    ComponentError, ComponentReport, Domain, Histogram, Pictures, Verdict,
+    check_alpha, check_count, check_tolerance, stream_seed, CheckKind, ComponentError,
+    ComponentReport, Domain, Histogram, Pictures, Verdict,
 };
 use crate::space::sample::{Sampled, Warp};
 use crate::space::Measure;
-use crate::stats::{chi2_test, Chi2Config, Chi2Error};
 use glam::{DVec2, DVec3};
-use rand::{Rng, SeedableRng};
-use rand_pcg::Pcg64;
 use std::path::{Path, PathBuf};
 
 /// A sampler made of closures: `sample(u) → (value, pdf)` (or `None`) and `pdf(value)`,
@@ -59,181 +57,6 @@ where
     }
     fn pdf(&self, value: &DVec3) -> f64 {
         (self.pdf)(value)
-    }
-}
-
-/// `n` uniform points of `[0, 1)²` from the stream `seed`.
-pub(crate) fn uniforms(seed: u64, n: usize) -> impl Iterator<Item = DVec2> {
-    let mut rng = Pcg64::seed_from_u64(seed);
-    (0..n).map(move |_| DVec2::new(rng.random(), rng.random()))
-}
-
-/// The warp's density in `dq₀ dq₁` at `q`.
-pub(crate) fn pdf_in_q<W: Warp<Value = DVec3> + ?Sized>(
-    warp: &W,
-    domain: &Domain,
-    q: [f64; 2],
-) -> f64 {
-    warp.pdf(&domain.point(q)) * domain.jacobian(q, warp.measure())
-}
-
-/// One chi-square case: the raw outcome, the draws that gave no value, and the
-/// histogram when `keep` says it is wanted for a picture.
-pub(crate) struct CaseRun {
-    pub raw: RawCase,
-    pub declined: usize,
-    pub coordinates: Vec<[f64; 2]>,
-}
-
-/// Draws `samples` values and tests them against the pdf on `domain` at `alpha`.
-pub(crate) fn run_case<W: Warp<Value = DVec3> + ?Sized>(
-    warp: &W,
-    domain: &Domain,
-    samples: usize,
-    seed: u64,
-    alpha: f64,
-) -> CaseRun {
-    let (mut declined, mut impossible) = (0, 0);
-    let coordinates: Vec<[f64; 2]> = uniforms(seed, samples)
-        .filter_map(|u| {
-            let s = warp.sample(u);
-            declined += usize::from(s.is_none());
-            s
-        })
-        .map(|s| {
-            impossible += usize::from(warp.pdf(&s.value) == 0.0);
-            domain.coordinates(s.value)
-        })
-        .collect();
-    let config = Chi2Config {
-        resolution: domain.resolution(),
-        alpha,
-        ..Chi2Config::default()
-    };
-    let result = chi2_test(&config, &domain.histogram(), &coordinates, |q| {
-        pdf_in_q(warp, domain, q)
-    });
-    let raw = match result {
-        Ok(report) => RawCase::Tested(report),
-        Err(Chi2Error::NoSamples) => RawCase::Untestable {
-            reason: format!("the sampler returned no value for any of {samples} draws"),
-            fail: true,
-        },
-        Err(e @ Chi2Error::Pdf { .. }) => RawCase::Untestable {
-            reason: format!("the pdf is invalid in the parameterisation (q₀, q₁): {e}"),
-            fail: true,
-        },
-        Err(Chi2Error::TooFewBins(_)) if impossible > 0 => RawCase::Untestable {
-            reason: format!(
-                "{impossible} of {} samples landed where pdf() is 0",
-                coordinates.len()
-            ),
-            fail: true,
-        },
-        Err(Chi2Error::TooFewBins(k)) => RawCase::Untestable {
-            reason: format!(
-                "only {k} bin(s) of expected count ≥ 5 after pooling: more samples than {} (or a coarser histogram) would settle it",
-                coordinates.len()
-            ),
-            fail: false,
-        },
-        Err(e @ Chi2Error::TooManyBins(_)) => RawCase::Untestable {
-            reason: format!("{e}; a coarser resolution than {:?} would settle it", domain.resolution()),
-            fail: false,
-        },
-        Err(e) => RawCase::Untestable {
-            reason: e.to_string(),
-            fail: true,
-        },
-    };
-    CaseRun {
-        raw,
-        declined,
-        coordinates,
-    }
-}
-
-/// `∫ pdf` over the domain's support by a composite Gauss–Legendre rule (8 panels of 16
-/// nodes per axis: exact to rounding for polynomial densities of degree ≤ 31).
-pub(crate) fn pdf_integral<W: Warp<Value = DVec3> + ?Sized>(warp: &W, domain: &Domain) -> f64 {
-    let s = domain.support();
-    super::quadrature::Rule::new(16, 8).integrate_2d(s.x, s.y, |q| pdf_in_q(warp, domain, q))
-}
-
-/// The normalisation [`Check`] from the integral.
-pub(crate) fn normalisation_check(integral: f64, tolerance: f64, over: &str) -> Check {
-    let ok = (integral - 1.0).abs() <= tolerance;
-    Check {
-        kind: CheckKind::Normalisation,
-        verdict: if ok { Verdict::Pass } else { Verdict::Fail },
-        detail: format!(
-            "∫ pdf = {integral:.10} over {over} (|∫ pdf − 1| {} tolerance {tolerance:e}){}",
-            if ok { "≤" } else { ">" },
-            if ok {
-                ""
-            } else {
-                "; the pdf is off by a factor, or misses part of the domain"
-            }
-        ),
-        p_value: None,
-        alpha: None,
-        figure: Some(integral),
-    }
-}
-
-/// The pdf-consistency [`Check`]: the largest relative difference of the returned pdf
-/// from `pdf()` over `draws` draws of the stream `seed`.
-pub(crate) fn consistency_check<W: Warp<Value = DVec3> + ?Sized>(
-    warp: &W,
-    draws: usize,
-    seed: u64,
-    tolerance: f64,
-) -> Check {
-    let mut worst: Option<(f64, DVec2, DVec3, f64, f64)> = None;
-    for u in uniforms(seed, draws) {
-        let Some(s) = warp.sample(u) else { continue };
-        let p = warp.pdf(&s.value);
-        let mut d = relative_difference(s.pdf, p);
-        if !d.is_finite() || s.pdf.is_nan() || s.pdf < 0.0 {
-            d = f64::INFINITY;
-        }
-        if worst.is_none_or(|w| d > w.0) {
-            worst = Some((d, u, s.value, s.pdf, p));
-        }
-    }
-    let (verdict, detail, figure) = match worst {
-        None => (
-            Verdict::Inconclusive,
-            format!("the sampler returned no value for any of {draws} draws: nothing to compare"),
-            None,
-        ),
-        Some((d, u, v, returned, evaluated)) => {
-            let ok = d <= tolerance;
-            (
-                if ok { Verdict::Pass } else { Verdict::Fail },
-                format!(
-                    "largest relative difference of the returned pdf from pdf() over {draws} draws: {d:.3e} ({} tolerance {tolerance:e}){}",
-                    if ok { "≤" } else { ">" },
-                    if ok {
-                        String::new()
-                    } else {
-                        format!(
-                            "; at u = ({:.4}, {:.4}), value ({:.4}, {:.4}, {:.4}): returned {returned:.6e}, pdf() {evaluated:.6e} (ratio {:.4})",
-                            u.x, u.y, v.x, v.y, v.z, returned / evaluated
-                        )
-                    }
-                ),
-                Some(d),
-            )
-        }
-    };
-    Check {
-        kind: CheckKind::PdfConsistency,
-        verdict,
-        detail,
-        p_value: None,
-        alpha: None,
-        figure,
     }
 }
 
