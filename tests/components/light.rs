@@ -1,0 +1,85 @@
+//! Light sampling as a renderer author writes it (uniform by area, converted to solid
+//! angle) and its planted twin that leaves the pdf in area measure.
+
+use super::*;
+
+/// My light sampler: uniform by area on any shape, its density converted to solid angle
+/// at the receiving point, `p_σ = |x − y|² / (|A| |cos θ_y|)` (or, planted, left as `1/|A|`).
+#[derive(Debug)]
+struct MyAreaSampling {
+    converts: bool,
+}
+
+impl EmitterSampling for MyAreaSampling {
+    fn sample(&self, shape: &dyn Shape, from: DVec3, u: DVec2) -> Option<(ShapePoint, f64)> {
+        let p = shape.sample_area(u);
+        let pdf = self.pdf(shape, from, p.point, p.normal);
+        (pdf > 0.0 && pdf.is_finite()).then_some((p, pdf))
+    }
+    fn pdf(&self, shape: &dyn Shape, from: DVec3, point: DVec3, normal: DVec3) -> f64 {
+        let d = point - from;
+        let d2 = d.length_squared();
+        let cos = normal.dot(d).abs() / d2.sqrt();
+        if self.converts {
+            d2 / (shape.area() * cos)
+        } else {
+            1.0 / shape.area()
+        }
+    }
+    fn name(&self) -> String {
+        if self.converts {
+            "my area".into()
+        } else {
+            "my area, pdf left in area measure".into()
+        }
+    }
+}
+
+fn disk_light() -> Disk {
+    Disk::new(DVec3::new(0.2, 0.1, 1.5), DVec3::new(0.1, 0.0, -1.0), 0.5).unwrap()
+}
+
+fn light_check(shape: &dyn Shape) -> LightCheck<'_> {
+    LightCheck::new(shape, DVec3::new(0.3, -0.2, 0.0))
+        .samples(200_000)
+        .alpha(1e-4)
+        .seed(5)
+        .pictures(pictures())
+}
+
+#[test]
+fn my_light_sampler_passes_and_its_area_pdf_twin_fails() {
+    let disk = disk_light();
+    let good = light_check(&disk)
+        .check(&MyAreaSampling { converts: true })
+        .unwrap();
+    println!("{good}");
+    assert!(good.passed(), "{good}");
+    let bad = light_check(&disk)
+        .check(&MyAreaSampling { converts: false })
+        .unwrap();
+    assert_failed_with_picture(&bad, CheckKind::ChiSquare);
+    assert_eq!(bad.verdict_of(CheckKind::Normalisation), Verdict::Fail);
+}
+
+#[test]
+fn sphere_sampling_in_its_cone_passes_and_by_area_is_inconclusive() {
+    let sphere = Sphere::new(DVec3::new(0.5, 0.4, 2.0), 0.6, Orientation::Outward).unwrap();
+    let cone = light_check(&sphere).check(&BySolidAngle).unwrap();
+    println!("{cone}");
+    assert!(cone.passed(), "{cone}");
+    // By area, half the points are on the far side: directions cannot tell them apart.
+    let area = light_check(&sphere)
+        .check(&MyAreaSampling { converts: true })
+        .unwrap();
+    println!("{area}");
+    assert_eq!(
+        area.verdict_of(CheckKind::ChiSquare),
+        Verdict::Inconclusive,
+        "{area}"
+    );
+    assert!(
+        area.to_string().contains("hidden by the shape itself"),
+        "{area}"
+    );
+}
