@@ -10,7 +10,7 @@
 //! to α. The other checks are deterministic, with stated tolerances.
 
 use super::bsdf_checks::{self as checks, Given};
-use super::driver::{pdf_in_q, run_case};
+use super::driver::{allow_sub_probability, pdf_in_q, run_case};
 use super::picture::{self, Row};
 use super::report::{adjudicate, chi_square_check, holm_adjusted, picture_title, RawCase};
 use super::{
@@ -278,11 +278,10 @@ impl BsdfCheck {
             checks.push(chi_square_check(&chi_square, self.alpha, family));
         }
         if wants(CheckKind::Normalisation) {
-            checks.push(checks::normalisation(
-                bsdf,
-                &cases,
-                self.normalisation_tolerance,
-            ));
+            let mut check = checks::normalisation(bsdf, &cases, self.normalisation_tolerance);
+            let declined = chi_square.iter().map(|c| c.declined).sum();
+            allow_sub_probability(&mut check, declined, self.samples * chi_square.len());
+            checks.push(check);
         }
         if wants(CheckKind::SampleValue) || wants(CheckKind::PdfConsistency) {
             let (value, pdf) = checks::sample_value_and_pdf(
@@ -366,7 +365,9 @@ impl BsdfCheck {
                     given: g.direction,
                     mode: *mode,
                 };
-                Histogram::new(&domain, &coordinates[k], |q| pdf_in_q(&warp, &domain, q))
+                Histogram::new(&domain, &coordinates[k], self.samples, |q| {
+                    pdf_in_q(&warp, &domain, q)
+                })
             })
             .collect();
         let rows: Vec<Row> = order

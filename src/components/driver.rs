@@ -6,7 +6,7 @@
 use super::report::RawCase;
 use super::{relative_difference, Check, CheckKind, Domain, Verdict};
 use crate::space::sample::Warp;
-use crate::stats::{chi2_test, Chi2Config, Chi2Error};
+use crate::stats::{chi2_sf, chi2_test, Chi2Config, Chi2Error, Chi2Report};
 use glam::{DVec2, DVec3};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
@@ -59,11 +59,16 @@ pub(crate) fn run_case<W: Warp<Value = DVec3> + ?Sized>(
         alpha,
         ..Chi2Config::default()
     };
+    // Expected counts are N ∫_cell pdf over all N draws, declined ones included: a
+    // sampler that may return no value has a sub-probability density (a declined draw
+    // contributes 0 to an estimator f/p, unbiased only if p is the density over all draws).
+    let scale = samples as f64 / coordinates.len().max(1) as f64;
     let result = chi2_test(&config, &domain.histogram(), &coordinates, |q| {
-        pdf_in_q(warp, domain, q)
+        scale * pdf_in_q(warp, domain, q)
     });
     let raw = match result {
-        Ok(report) => RawCase::Tested(report),
+        Ok(report) if declined == 0 => RawCase::Tested(report),
+        Ok(report) => with_declined_bin(report, samples, declined, scale),
         Err(Chi2Error::NoSamples) => RawCase::Untestable {
             reason: format!("the sampler returned no value for any of {samples} draws"),
             fail: true,
@@ -102,6 +107,40 @@ pub(crate) fn run_case<W: Warp<Value = DVec3> + ?Sized>(
     }
 }
 
+/// The chi-square with the declined draws as one more bin of the partition of the `N`
+/// draws: `E = N (1 − ∫ pdf)`, `X² += (D − E)²/E`, one more degree of freedom (Pearson's
+/// statistic over a multinomial partition).
+fn with_declined_bin(mut report: Chi2Report, draws: usize, declined: usize, scale: f64) -> RawCase {
+    let n = draws as f64;
+    report.pdf_integral /= scale;
+    let expected = n * (1.0 - report.pdf_integral);
+    let d = declined as f64;
+    if expected.is_nan() || expected <= 0.0 {
+        return RawCase::Untestable {
+            reason: format!(
+                "{declined} of {draws} draws gave no value while the pdf integrates to {:.6} over the histogram: a pdf that accounts for every draw leaves none to decline",
+                report.pdf_integral
+            ),
+            fail: true,
+        };
+    }
+    report.statistic += (d - expected) * (d - expected) / expected;
+    report.dof += 1;
+    match chi2_sf(report.statistic, report.dof as f64) {
+        Ok(p) => {
+            report.p_value = p;
+            report.passed = p >= report.alpha
+                && report.outside_domain == 0
+                && report.zero_expected_hit.is_none();
+            RawCase::Tested(report)
+        }
+        Err(e) => RawCase::Untestable {
+            reason: e.to_string(),
+            fail: false,
+        },
+    }
+}
+
 /// `∫ pdf` over the domain's support by a composite Gauss–Legendre rule (8 panels of 16
 /// nodes per axis: exact to rounding for polynomial densities of degree ≤ 31).
 pub(crate) fn pdf_integral<W: Warp<Value = DVec3> + ?Sized>(warp: &W, domain: &Domain) -> f64 {
@@ -127,6 +166,21 @@ pub(crate) fn normalisation_check(integral: f64, tolerance: f64, over: &str) -> 
         p_value: None,
         alpha: None,
         figure: Some(integral),
+    }
+}
+
+/// A sampler that declined `declined` of `draws` draws has a sub-probability density:
+/// `∫ pdf` is then `P(value)`, not 1, and the chi-square's declined bin tests it, so a
+/// normalisation "failure" is not applicable.
+pub(crate) fn allow_sub_probability(check: &mut Check, declined: usize, draws: usize) {
+    if declined > 0 && check.verdict == Verdict::Fail {
+        let fraction = declined as f64 / draws as f64;
+        check.verdict = Verdict::NotApplicable;
+        check.detail = format!(
+            "∫ pdf = {:.10}, not 1, but the sampler declined {declined} of {draws} draws: a sub-density integrates to P(value) (observed 1 − {fraction:.6} = {:.6}), which the chi-square tests with the declined draws as one more bin",
+            check.figure.unwrap_or(f64::NAN),
+            1.0 - fraction
+        );
     }
 }
 

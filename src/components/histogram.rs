@@ -19,11 +19,13 @@ pub struct Histogram {
 }
 
 impl Histogram {
-    /// Bins `coordinates` and integrates `pdf_in_q` (a density in `dq₀ dq₁`) over every
-    /// cell with a 4-point Gauss–Legendre rule on 2 × 2 panels per axis.
+    /// Bins `coordinates` (the values drawn in `draws` draws) and integrates `pdf_in_q` (a
+    /// density in `dq₀ dq₁`) over every cell with a 4-point Gauss–Legendre rule on 2 × 2
+    /// panels per axis: `E = draws ∫_cell pdf`.
     pub fn new(
         domain: &Domain,
         coordinates: &[[f64; 2]],
+        draws: usize,
         pdf_in_q: impl Fn([f64; 2]) -> f64,
     ) -> Self {
         let rect = domain.histogram();
@@ -40,7 +42,7 @@ impl Histogram {
             }
         }
         let rule = Rule::new(4, 2);
-        let n = coordinates.len() as f64;
+        let n = draws as f64;
         let mut expected = Vec::with_capacity(rx * ry);
         for iy in 0..ry {
             for ix in 0..rx {

@@ -13,7 +13,7 @@
 //! is inconclusive, and should be checked from where `x` sees every point (a planar
 //! shape, or a sphere sampled in its cone).
 
-use super::driver::{normalisation_check, pdf_in_q, run_case};
+use super::driver::{allow_sub_probability, normalisation_check, pdf_in_q, run_case};
 use super::picture::{self, Row};
 use super::quadrature::Rule;
 use super::report::{adjudicate, chi_square_check, holm_adjusted, picture_title, RawCase};
@@ -256,6 +256,7 @@ impl<'a> LightCheck<'a> {
                 "; but the strategy samples points hidden from this point, whose density by direction is not p_σ at the first point: check from a point that sees the whole shape",
             );
         }
+        allow_sub_probability(&mut normalisation, run.declined, self.samples);
         let consistency = self.consistency(sampling);
         let checks = vec![chi2, normalisation, consistency];
         let mut pictures = Vec::new();
@@ -263,7 +264,9 @@ impl<'a> LightCheck<'a> {
             .pictures
             .folder(checks.iter().any(|c| c.verdict == Verdict::Fail))
         {
-            let h = Histogram::new(&domain, &run.coordinates, |q| pdf_in_q(&warp, &domain, q));
+            let h = Histogram::new(&domain, &run.coordinates, self.samples, |q| {
+                pdf_in_q(&warp, &domain, q)
+            });
             let rows = [Row {
                 label: format!("{name}: directions in the cap about the shape"),
                 histogram: &h,

@@ -10,7 +10,9 @@
 //! A sampler that returns no value for some `u` is tested on the values it returns (the
 //! report counts the declined draws): its pdf must then be the density of those values.
 
-use super::driver::{consistency_check, normalisation_check, pdf_in_q, pdf_integral, run_case};
+use super::driver::{
+    allow_sub_probability, consistency_check, normalisation_check, pdf_in_q, pdf_integral, run_case,
+};
 use super::picture::{self, Row};
 use super::report::{adjudicate, chi_square_check, holm_adjusted, RawCase};
 use super::{
@@ -185,6 +187,14 @@ impl SamplerCheck {
                 _ => {}
             }
         }
+        if let (Some(case), Some(norm)) = (
+            chi_square.first(),
+            checks
+                .iter_mut()
+                .find(|c| c.kind == CheckKind::Normalisation),
+        ) {
+            allow_sub_probability(norm, case.declined, self.samples);
+        }
         let failed = checks.iter().any(|c| c.verdict == Verdict::Fail);
         if let (Some(dir), Some(coordinates)) = (self.pictures.folder(failed), &drawn) {
             let title = super::report::picture_title(&self.name, &checks);
@@ -205,7 +215,7 @@ impl SamplerCheck {
         dir: &Path,
         title: &str,
     ) -> Result<PathBuf, ComponentError> {
-        let h = Histogram::new(&self.domain, coordinates, |q| {
+        let h = Histogram::new(&self.domain, coordinates, self.samples, |q| {
             pdf_in_q(warp, &self.domain, q)
         });
         picture::write(

@@ -83,3 +83,44 @@ fn sphere_sampling_in_its_cone_passes_and_by_area_is_inconclusive() {
         "{area}"
     );
 }
+
+/// `BySolidAngle` with its pdf (returned and evaluated) scaled by `k`.
+#[derive(Debug)]
+struct ScaledSolidAngle(f64);
+
+impl EmitterSampling for ScaledSolidAngle {
+    fn sample(&self, shape: &dyn Shape, from: DVec3, u: DVec2) -> Option<(ShapePoint, f64)> {
+        BySolidAngle
+            .sample(shape, from, u)
+            .map(|(p, pdf)| (p, self.0 * pdf))
+    }
+    fn pdf(&self, shape: &dyn Shape, from: DVec3, point: DVec3, normal: DVec3) -> f64 {
+        self.0 * BySolidAngle.pdf(shape, from, point, normal)
+    }
+    fn name(&self) -> String {
+        format!("solid angle × {}", self.0)
+    }
+}
+
+#[test]
+fn a_disk_by_its_bounding_cone_declines_draws_and_passes_and_its_scaled_twin_fails() {
+    // The cone of the disk's bounding sphere: directions that miss the disk give no
+    // point, so the pdf is a sub-density; the chi-square counts the declined draws.
+    let disk = disk_light();
+    let cone = light_check(&disk).check(&BySolidAngle).unwrap();
+    println!("{cone}");
+    assert!(cone.chi_square[0].declined > 0, "{cone}");
+    assert_eq!(
+        cone.verdict_of(CheckKind::ChiSquare),
+        Verdict::Pass,
+        "{cone}"
+    );
+    assert_eq!(
+        cone.verdict_of(CheckKind::Normalisation),
+        Verdict::NotApplicable,
+        "{cone}"
+    );
+    assert_eq!(cone.verdict(), Verdict::Pass, "{cone}");
+    let scaled = light_check(&disk).check(&ScaledSolidAngle(0.9)).unwrap();
+    assert_failed_with_picture(&scaled, CheckKind::ChiSquare);
+}

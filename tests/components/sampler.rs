@@ -209,3 +209,31 @@ fn bad_settings_are_named() {
         "resolution[0] = 20 is outside odd, in [3, 401]"
     );
 }
+
+#[test]
+fn a_sampler_declining_draws_its_pdf_accounts_for_fails() {
+    // Declines u₀ > 0.9 (the rim of the lobe, cos θ > 0.9^(1/5)) but keeps the full pdf.
+    let lobe = PhongLobe {
+        n: 4.0,
+        bug: LobeBug::None,
+    };
+    let declining = sampler_from_fns(
+        Measure::SolidAngle,
+        |u: DVec2| {
+            (u.x <= 0.9)
+                .then(|| lobe.sample(u).map(|s| (s.value, s.pdf)))
+                .flatten()
+        },
+        |w: &DVec3| lobe.pdf(w),
+    );
+    let report = sampler_check("my phong lobe, declining a tenth of its draws")
+        .check(&declining)
+        .unwrap();
+    assert_failed_with_picture(&report, CheckKind::ChiSquare);
+    let declined = report.chi_square[0].declined;
+    assert!((19_000..21_000).contains(&declined), "{report}");
+    assert!(
+        report.to_string().contains("draws gave no value"),
+        "{report}"
+    );
+}
