@@ -7,8 +7,10 @@
 //! SamplerCheck::new("my cosine sampler", Domain::hemisphere(DVec3::Z)).assert(&sampler)
 //! ```
 //!
-//! A sampler that returns no value for some `u` is tested on the values it returns (the
-//! report counts the declined draws): its pdf must then be the density of those values.
+//! A sampler that returns no value for some `u` has a sub-probability density (a declined
+//! draw contributes 0 to an estimate `f/p`): the expected counts are `N ∫_cell pdf` over
+//! all `N` draws, the declined draws are one more bin of expected count `N (1 − ∫ pdf)`,
+//! and `∫ pdf = 1` is then not applicable.
 
 use super::driver::{
     allow_sub_probability, consistency_check, normalisation_check, pdf_in_q, pdf_integral, run_case,
