@@ -16,6 +16,8 @@ pub struct Histogram {
     pub axis_names: [&'static str; 2],
     pub observed: Vec<f64>,
     pub expected: Vec<f64>,
+    /// Draws that gave no value: observed, and expected `draws (1 − ∫ pdf)` (clamped at 0).
+    pub declined: [f64; 2],
 }
 
 impl Histogram {
@@ -65,12 +67,17 @@ impl Histogram {
                 expected.push(e);
             }
         }
+        let declined = [
+            (draws as f64 - coordinates.len() as f64).max(0.0),
+            (n - expected.iter().sum::<f64>()).max(0.0),
+        ];
         Self {
             rect,
             resolution: [rx, ry],
             axis_names: domain.axis_names(),
             observed,
             expected,
+            declined,
         }
     }
 

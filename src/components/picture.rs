@@ -115,9 +115,16 @@ fn draw(
             .fold(0.0f64, f64::max);
         let scale = finite_max.clamp(3.0, 10.0);
         let panel_areas = panels.split_evenly((1, 3));
+        let declined = |k: usize| {
+            if h.declined[0] > 0.0 {
+                format!("; declined {:.0}", h.declined[k])
+            } else {
+                String::new()
+            }
+        };
         let captions = [
-            format!("observed (0 … {top:.0})"),
-            format!("expected N∫pdf (0 … {top:.0})"),
+            format!("observed (0 … {top:.0}){}", declined(0)),
+            format!("expected N∫pdf (0 … {top:.0}){}", declined(1)),
             format!("(O − E)/√E (±{scale:.1}; worst {:+.1})", h.worst().2),
         ];
         for (k, (panel, caption)) in panel_areas.iter().zip(captions).enumerate() {

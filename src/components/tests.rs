@@ -104,6 +104,7 @@ fn residuals_and_file_names() {
         axis_names: ["a", "b"],
         observed: vec![14.0, 0.0, 2.0],
         expected: vec![9.0, 0.0, 0.0],
+        declined: [0.0, 0.0],
     };
     assert!((h.residual(0) - 5.0 / 3.0).abs() < 1e-15);
     assert_eq!(h.residual(1), 0.0);
