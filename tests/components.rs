@@ -12,7 +12,8 @@ use furnace::components::{
     bsdf_from_fns, sampler_from_fns, BsdfCheck, CheckKind, ComponentError, ComponentReport, Domain,
     LightCheck, Pictures, SamplerCheck, Verdict,
 };
-use furnace::estimators::{BySolidAngle, EmitterSampling};
+use furnace::components::LightSampling;
+use furnace::estimators::BySolidAngle;
 use furnace::scene::bsdf::{Bsdf, BsdfSample, Transport};
 use furnace::scene::shape::{Disk, Orientation, Shape, ShapePoint, Sphere};
 use furnace::space::sample::{Sampled, UniformDisk, Warp};

@@ -1,4 +1,4 @@
-//! [`LightCheck`]: a light-sampling strategy ([`EmitterSampling`]) checked from a point
+//! [`LightCheck`]: a light-sampling strategy ([`LightSampling`]) checked from a point
 //! against the shape it claims to sample, in solid angle at that point.
 //!
 //! The sampled points are seen as directions `ω = (y − x)/|y − x|` from `x`, whose density
@@ -6,7 +6,7 @@
 //! The checks: chi-square of the directions on a cap about the shape; `∫ p_σ dσ =
 //! ∫ p_σ(y) |cos θ_y| / |x − y|² dA(y) = 1` over the points `x` sees, by quadrature over
 //! the shape's own uniform area parameterisation ([`Shape::sample_area`], density
-//! `1/|A|`); and the returned pdf against [`EmitterSampling::pdf`].
+//! `1/|A|`); and the returned pdf against [`LightSampling::pdf`].
 //!
 //! A strategy that returns points the shape hides from `x` (the far side of a sphere
 //! sampled by area) cannot be told apart from the near side by direction: its chi-square
@@ -22,10 +22,36 @@ use super::{
     ComponentReport, Domain, Histogram, Pictures, Verdict,
 };
 use crate::estimators::lights::EmitterSampling;
+use crate::scene::shape::ShapePoint;
 use crate::scene::shape::Shape;
 use crate::space::sample::{Sampled, Warp};
 use crate::space::{Measure, Ray};
 use glam::{DVec2, DVec3};
+
+/// A strategy that samples a point on a shape as seen from a point, in solid angle at
+/// that point: what a renderer author's light sampler implements to be checked. furnace's
+/// own strategies ([`EmitterSampling`], a closed set) implement it.
+pub trait LightSampling {
+    /// A point `y` on `shape` seen from `from`, with its density `p_σ` in solid angle at
+    /// `from`; `None` when it declines the draw.
+    fn sample(&self, shape: &dyn Shape, from: DVec3, u: DVec2) -> Option<(ShapePoint, f64)>;
+    /// `p_σ` of the point `point` (normal `normal`) of `shape` seen from `from`.
+    fn pdf(&self, shape: &dyn Shape, from: DVec3, point: DVec3, normal: DVec3) -> f64;
+    /// How reports name it.
+    fn name(&self) -> String;
+}
+
+impl LightSampling for EmitterSampling {
+    fn sample(&self, shape: &dyn Shape, from: DVec3, u: DVec2) -> Option<(ShapePoint, f64)> {
+        EmitterSampling::sample(self, shape, from, u)
+    }
+    fn pdf(&self, shape: &dyn Shape, from: DVec3, point: DVec3, normal: DVec3) -> f64 {
+        EmitterSampling::pdf(self, shape, from, point, normal)
+    }
+    fn name(&self) -> String {
+        EmitterSampling::name(self)
+    }
+}
 
 /// Directions from `from` to the points a strategy samples on a shape.
 struct LightWarp<'a, S: ?Sized> {
@@ -34,7 +60,7 @@ struct LightWarp<'a, S: ?Sized> {
     from: DVec3,
 }
 
-impl<S: EmitterSampling + ?Sized> Warp for LightWarp<'_, S> {
+impl<S: LightSampling + ?Sized> Warp for LightWarp<'_, S> {
     type Value = DVec3;
     fn measure(&self) -> Measure {
         Measure::SolidAngle
@@ -62,7 +88,7 @@ impl<S: EmitterSampling + ?Sized> Warp for LightWarp<'_, S> {
     }
 }
 
-impl<S: EmitterSampling + ?Sized> LightWarp<'_, S> {
+impl<S: LightSampling + ?Sized> LightWarp<'_, S> {
     /// Whether no point of the shape lies between `from` and `y`.
     fn visible(&self, y: DVec3) -> bool {
         let d = y - self.from;
@@ -165,7 +191,7 @@ impl<'a> LightCheck<'a> {
     /// parameterisation when `from` sees all of a 33 × 33 grid of its points (a smooth
     /// integrand), else `∫ p_σ dσ` over the cap in `(1 − cos θ, φ)` with `p_σ` at the first
     /// point along each direction (smooth inside a sphere's exact cone).
-    fn integral<S: EmitterSampling + ?Sized>(
+    fn integral<S: LightSampling + ?Sized>(
         &self,
         sampling: &S,
         domain: &Domain,
@@ -204,7 +230,7 @@ impl<'a> LightCheck<'a> {
     }
 
     /// Runs the three checks on `sampling`.
-    pub fn check<S: EmitterSampling + ?Sized>(
+    pub fn check<S: LightSampling + ?Sized>(
         &self,
         sampling: &S,
     ) -> Result<ComponentReport, ComponentError> {
@@ -286,8 +312,8 @@ impl<'a> LightCheck<'a> {
         })
     }
 
-    /// The returned pdf against [`EmitterSampling::pdf`] at the returned point.
-    fn consistency<S: EmitterSampling + ?Sized>(&self, sampling: &S) -> Check {
+    /// The returned pdf against [`LightSampling::pdf`] at the returned point.
+    fn consistency<S: LightSampling + ?Sized>(&self, sampling: &S) -> Check {
         let mut worst: Option<(f64, f64, f64)> = None;
         for u in super::driver::uniforms(stream_seed(self.seed, 1), self.consistency_draws) {
             let Some((p, pdf)) = sampling.sample(self.shape, self.from, u) else {

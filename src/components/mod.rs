@@ -85,7 +85,7 @@ pub use bsdf::BsdfCheck;
 pub use closures::{bsdf_from_fns, FnBsdf};
 pub use domain::Domain;
 pub use histogram::Histogram;
-pub use light::LightCheck;
+pub use light::{LightCheck, LightSampling};
 pub use report::{Check, CheckKind, ChiSquareCase, ComponentReport};
 pub use sampler::{sampler_from_fns, FnSampler, SamplerCheck};
 

@@ -10,7 +10,7 @@ struct MyAreaSampling {
     converts: bool,
 }
 
-impl EmitterSampling for MyAreaSampling {
+impl LightSampling for MyAreaSampling {
     fn sample(&self, shape: &dyn Shape, from: DVec3, u: DVec2) -> Option<(ShapePoint, f64)> {
         let p = shape.sample_area(u);
         let pdf = self.pdf(shape, from, p.point, p.normal);
@@ -88,7 +88,7 @@ fn sphere_sampling_in_its_cone_passes_and_by_area_is_inconclusive() {
 #[derive(Debug)]
 struct ScaledSolidAngle(f64);
 
-impl EmitterSampling for ScaledSolidAngle {
+impl LightSampling for ScaledSolidAngle {
     fn sample(&self, shape: &dyn Shape, from: DVec3, u: DVec2) -> Option<(ShapePoint, f64)> {
         BySolidAngle
             .sample(shape, from, u)
