@@ -11,7 +11,8 @@
 use super::{holm_family, misplaced_reason, GateError, GateReport, Verdict};
 use crate::estimators::Estimate;
 use crate::stats::{
-    normal_isf, one_sample_t_test, pooled_skewness, power, Judgeable, NormalityRule, StatsError,
+    normal_isf, one_sample_t_test, pooled_skewness, power, CannotJudge, Judgeable, NormalityRule,
+    StatsError,
     ROUNDING_TOLERANCE,
 };
 use schemars::JsonSchema;
@@ -148,6 +149,35 @@ pub struct Unjudged {
     pub index: usize,
     /// In words, with what would settle it.
     pub reason: String,
+    /// For a shape the normal approximation cannot yet reach (skewness, few
+    /// contributions, a heavy tail): the sign of the skewness, whose side of the
+    /// studentized tail is the light one. `None` for a constant sample or too few samples.
+    pub skew_sign: Option<f64>,
+}
+
+impl Unjudged {
+    /// Whether a rejection of this value with statistic `t` stands although the t test
+    /// cannot judge it: on the light side of the studentized mean, or beyond
+    /// [`robust_t`].
+    ///
+    /// Hall (1987, Ann. Probab. 15) gives the studentized mean's one-sided tails
+    /// `P(T ≤ −z) = Φ(−z) + γ₁(2z² + 1)φ(z)/(6√n) + O(1/n)` and `P(T ≥ z) = Φ(−z) −
+    /// γ₁(2z² + 1)φ(z)/(6√n) + O(1/n)`: for right-skewed samples (`γ₁ > 0`) a large
+    /// value lifts the mean and its standard error together, so `T` is left-skewed and
+    /// its right tail lighter than normal. A rejection with `t` of the sign of `γ₁` is
+    /// therefore conservative to first order (what the normality rule guards against is
+    /// the other side: a sample that missed the rare large values, whose mean and
+    /// standard error are both too low). Under a heavy tail the same self-normalisation
+    /// holds beyond the expansion: one value `X` large enough to dominate moves `x̄` by
+    /// `X/n` and `s` by `X/√n`, so it moves `t` by about 1, not more; a large `t` on the
+    /// side of the skewness takes many large values, i.e. a shifted mean (de la Peña, Lai
+    /// & Shao, *Self-Normalized Processes*, 2009, ch. 2).
+    pub fn rejection_stands(&self, t: f64, per_value_alpha: f64) -> bool {
+        let light_side = self
+            .skew_sign
+            .is_some_and(|s| s != 0.0 && t.signum() == s.signum());
+        light_side || t.abs() >= robust_t(per_value_alpha)
+    }
 }
 
 /// `|t|` beyond which a rejection stands even where the t test's normal approximation is
@@ -210,7 +240,9 @@ pub fn judge(
     let standing: Vec<usize> = rejected
         .iter()
         .copied()
-        .filter(|&i| is_unjudged(i).is_none() || tests[i].statistic.abs() >= robust_t(per_value))
+        .filter(|&i| {
+            is_unjudged(i).is_none_or(|u| u.rejection_stands(tests[i].statistic, per_value))
+        })
         .collect();
     let name = |i: usize| {
         let (j, k) = (i / est.terms, i % est.terms);
@@ -232,11 +264,15 @@ pub fn judge(
         (Verdict::Fail, Some(misplaced_reason(&est)))
     } else if let Some(&worst) = standing.first() {
         let robust = match is_unjudged(worst) {
-            Some(u) => format!(
+            Some(u) if tests[worst].statistic.abs() >= robust_t(per_value) => format!(
                 " (the t test cannot judge this value — {} — but it lies {:.0} standard errors off, beyond Chebyshev's bound {:.0} at α/m, which needs no normal approximation)",
                 u.reason,
                 tests[worst].statistic.abs(),
                 robust_t(per_value)
+            ),
+            Some(u) => format!(
+                " (the t test cannot judge this value's other side — {} — but this deviation lies on the side of its skewness, where the studentized mean's tail is lighter than normal, so the rejection is conservative)",
+                u.reason
             ),
             None => String::new(),
         };
@@ -355,12 +391,38 @@ fn unjudged_values(est: &Estimate, alpha: f64) -> Result<Vec<Unjudged>, GateErro
         } else {
             pooled.max(acc.skewness().abs())
         };
-        let reason = match thresholds.judge(acc, skew) {
-            Judgeable::CannotJudge(why) => Some(why.to_string()),
-            _ => tail_of(i).cloned(),
+        // The side of the skewness: the sign of the value's own third moment.
+        let m3 = acc.m3();
+        let side = if m3 > 0.0 {
+            1.0
+        } else if m3 < 0.0 {
+            -1.0
+        } else {
+            0.0
         };
-        if let Some(reason) = reason {
-            out.push(Unjudged { index: i, reason });
+        let judged = thresholds.judge(acc, skew);
+        let unjudged = match judged {
+            Judgeable::CannotJudge(
+                why @ (CannotJudge::Skewed { .. } | CannotJudge::FewContributions { .. }),
+            ) => Some((why.to_string(), Some(side))),
+            Judgeable::CannotJudge(why) => Some((why.to_string(), None)),
+            _ => tail_of(i).map(|r| (r.clone(), None)),
+        };
+        // A heavy tail adds its diagnosis; the side of the skewness stays the light one
+        // (see [`Unjudged::rejection_stands`]).
+        let unjudged = match (unjudged, tail_of(i)) {
+            (Some((reason, Some(s))), Some(tail)) => Some((format!("{reason}; {tail}"), Some(s))),
+            (Some((reason, None)), Some(_)) if tail_of(i).is_some_and(|t| t == &reason) => {
+                Some((reason, Some(side)))
+            }
+            (u, _) => u,
+        };
+        if let Some((reason, skew_sign)) = unjudged {
+            out.push(Unjudged {
+                index: i,
+                reason,
+                skew_sign,
+            });
         }
     }
     Ok(out)

@@ -10,7 +10,7 @@ use crate::estimators::{estimate, Estimator};
 use crate::runner::{seed, Plan};
 use crate::scene::Scene;
 use crate::sensors::Sensor;
-use crate::stats::{power, samples_to_detect};
+use crate::stats::{power, samples_to_detect, NormalityRule, StatsError};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
@@ -142,13 +142,13 @@ pub fn plan_bias(
         .filter(|(_, &e)| e != 0.0)
         .map(|(acc, &e)| acc.std_dev() / e.abs())
         .fold(0.0, f64::max);
-    let needed = samples_to_detect(
+    let for_power = samples_to_detect(
         relative_bias,
         relative_std_dev * PILOT_MARGIN,
         per_value_alpha,
         target_power,
-    )?
-    .max(2);
+    )?;
+    let needed = for_power.max(samples_to_judge(&pilot.values, per_value_alpha)?).max(2);
     let samples = needed.min(max_samples).max(2);
     let achieved = power(
         relative_bias,
@@ -164,6 +164,29 @@ pub fn plan_bias(
         power: achieved,
         pilot_samples,
     })
+}
+
+/// The samples at which the verdict's normality rule ([`NormalityRule`]) lets the t test
+/// judge every value, from the pilot: enough for its skewness (measured on the pilot, times
+/// [`PILOT_MARGIN`]², since a pilot that missed rare large values underestimates it) and
+/// enough non-zero contributions for the pilot's fraction of them. A value of zero
+/// variance asks for nothing (the rule's own count of equal samples is a verdict's floor,
+/// not a plan's).
+fn samples_to_judge(pilot: &[crate::stats::Accumulator], alpha: f64) -> Result<u64, StatsError> {
+    let rule = NormalityRule::default();
+    let floor = rule.min_contributions(alpha)?;
+    let mut needed = 0.0f64;
+    for acc in pilot.iter().filter(|a| a.count() > 1 && a.m2() > 0.0) {
+        let skew = rule.min_samples(acc.skewness().abs(), alpha)? * PILOT_MARGIN.powi(2);
+        let fraction = acc.nonzero() as f64 / acc.count() as f64;
+        let contributions = if fraction > 0.0 && fraction < 1.0 {
+            floor as f64 * PILOT_MARGIN / fraction
+        } else {
+            0.0
+        };
+        needed = needed.max(skew).max(contributions);
+    }
+    Ok(needed.ceil() as u64)
 }
 
 /// [`plan_bias`] for a job seeded with `job_seed`: the pilot runs on

@@ -27,8 +27,11 @@ pub const RELATIVE_BIAS: f64 = 0.005;
 pub const POWER: f64 = 0.9;
 pub const PILOT: u64 = 20_000;
 pub const MAX_SAMPLES: u64 = 40_000_000;
-/// At least one batch, also for the estimators the pilot finds exact (zero variance).
-pub const MIN_SAMPLES: u64 = 4096;
+/// At least one batch, and for the estimators the pilot finds exact (zero variance)
+/// enough equal samples for the verdict to call them exact: `ln(1/α')/ε` with ε = 1e-3
+/// (`stats::NormalityRule`) is 9 899 at the per-gate α' = 5e-5, 11 508 at α'/5 (five
+/// bounce terms).
+pub const MIN_SAMPLES: u64 = 16_384;
 
 /// The per-gate level.
 pub fn alpha() -> f64 {

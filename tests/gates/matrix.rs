@@ -164,15 +164,20 @@ pub fn expected_not_applicable(case: &Case, short: &str) -> Option<&'static str>
 /// Pairs of the matrix that are not gated like the others, with why.
 pub enum Exception {
     /// The estimator's variance is infinite on this case, so the t test's level and power
-    /// do not hold at any budget: not gated (printed with the reason).
+    /// do not hold at any budget: the gate must say so itself (inconclusive, from the
+    /// normality rule or the tail diagnosis), at [`INFINITE_VARIANCE_SAMPLES`].
     InfiniteVariance(&'static str),
 }
+
+/// The budget of the known infinite-variance pairs: a pass-sized budget of an ordinary
+/// gate, at which their skewness (≈ 50–200 at 10⁵ samples) keeps the t test from judging.
+pub const INFINITE_VARIANCE_SAMPLES: u64 = 65_536;
 
 /// Sampling by area a surface that meets another at an edge (the box's walls): with `x`
 /// at distance `s` from the edge and `y` on the other wall, `G = cos θx cos θy / d²`
 /// grows like `1/d²`, the second moment of `G/p_A` given `x` like `1/s²`, and its mean
 /// over vertices `x` that reach every distance from the edge (all bounces do) diverges.
-const BOX_EDGE_VARIANCE: &str = "infinite variance: sampling by area the walls of a box, which meet at edges, gives G/p_A a second moment growing as 1/s² at distance s from an edge (not gated: the t test's level and power need a finite variance)";
+const BOX_EDGE_VARIANCE: &str = "infinite variance: sampling by area the walls of a box, which meet at edges, gives G/p_A a second moment growing as 1/s² at distance s from an edge (the t test's level and power need a finite variance)";
 
 pub fn exception(case: &Case, short: &str) -> Option<Exception> {
     let in_box = case.scene_name.starts_with("furnace box");
@@ -345,10 +350,28 @@ pub fn run_cases(cases: Vec<Case>) -> Vec<Row> {
             groups.push((fp, n.short));
             match exception(case, n.short) {
                 Some(Exception::InfiniteVariance(why)) => {
+                    // The verdict must see it: inconclusive (the normality rule or the tail
+                    // diagnosis), never a pass it cannot back nor a false alarm.
+                    let config = GateConfig::new(
+                        Plan::new(seed(&format!("{} / {}", case.label(), n.short)), INFINITE_VARIANCE_SAMPLES),
+                        alpha(),
+                    );
+                    let r = check_estimator(&case.scene, case.sensor.as_ref(), e, &case.expected, &config)
+                        .unwrap();
+                    assert_eq!(
+                        r.verdict,
+                        Verdict::Inconclusive,
+                        "{} / {}: known infinite variance ({why}), yet: {r}",
+                        case.label(),
+                        n.short
+                    );
                     rows.push(Row {
                         case: case.label(),
                         estimator: n.short.into(),
-                        outcome: format!("NOT GATED: {why}"),
+                        outcome: format!(
+                            "INCONCLUSIVE as it should be (N = {INFINITE_VARIANCE_SAMPLES}): {}",
+                            r.reason.unwrap_or_default()
+                        ),
                     });
                     continue;
                 }
@@ -394,7 +417,9 @@ pub fn count_gates(cases: &[Case]) -> usize {
                 let fp = fingerprint(case, e.estimator.as_ref());
                 if !seen.contains(&fp) {
                     seen.push(fp);
-                    n += usize::from(exception(case, e.short).is_none());
+                    // The known infinite-variance pairs are gated too (they must come out
+                    // inconclusive, and a false FAIL counts against the family).
+                    n += 1;
                 }
             }
         }
