@@ -8,7 +8,9 @@
 //! furnace runs 100 × SEEDS). Every run is a `gate::check_estimator` at α = 1e-4 with a
 //! sensitivity of 50 % (so that power does not enter: the counts are about validity).
 
-use furnace::estimators::{ConstantSurvival, Estimator, ParticleTracer, PathTracer, RussianRoulette};
+use furnace::estimators::{
+    ConstantSurvival, Estimator, ParticleTracer, PathTracer, RussianRoulette,
+};
 use furnace::gate::{check_estimator, GateConfig, GateReport, Sensitivity, Verdict};
 use furnace::runner::Plan;
 use furnace::scene::named::{furnace_box, furnace_sphere, AnalyticScene};
@@ -66,8 +68,14 @@ fn run(case: &Case) -> Counts {
                 power: 0.9,
             },
         };
-        let r = check_estimator(case.scene, case.sensor, case.estimator.as_ref(), &case.expected, &config)
-            .expect("the gate runs");
+        let r = check_estimator(
+            case.scene,
+            case.sensor,
+            case.estimator.as_ref(),
+            &case.expected,
+            &config,
+        )
+        .expect("the gate runs");
         match r.verdict {
             Verdict::Pass => c.pass += 1,
             Verdict::Fail => c.fail += 1,
@@ -87,15 +95,27 @@ fn interval(k: u64, n: u64) -> String {
 }
 
 fn main() {
-    let seeds: u64 = std::env::args().nth(1).and_then(|a| a.parse().ok()).unwrap_or(100);
+    let seeds: u64 = std::env::args()
+        .nth(1)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(100);
     let sphere = furnace_sphere(1.0, 1.0, 0.5).expect("furnace");
     let l = sphere.equilibrium_radiance();
-    let camera = PinholeCamera::new(DVec3::new(0.1, 0.2, -0.3), DVec3::Y, DVec3::Z, 60f64.to_radians(), 32, 32)
-        .expect("camera");
-    let meter = RadianceMeter::new(DVec3::new(0.1, 0.2, -0.3), DVec3::new(0.0, 1.0, 1.0)).expect("meter");
+    let camera = PinholeCamera::new(
+        DVec3::new(0.1, 0.2, -0.3),
+        DVec3::Y,
+        DVec3::Z,
+        60f64.to_radians(),
+        32,
+        32,
+    )
+    .expect("camera");
+    let meter =
+        RadianceMeter::new(DVec3::new(0.1, 0.2, -0.3), DVec3::new(0.0, 1.0, 1.0)).expect("meter");
     let boxed = furnace_box(DVec3::new(1.0, 1.5, 2.0), 1.0, 0.4).expect("box");
     let lb = boxed.equilibrium_radiance();
-    let box_meter = RadianceMeter::new(DVec3::new(0.3, 0.5, 1.2), DVec3::new(1.0, -1.0, 0.5)).expect("meter");
+    let box_meter =
+        RadianceMeter::new(DVec3::new(0.3, 0.5, 1.2), DVec3::new(1.0, -1.0, 0.5)).expect("meter");
     let wall = (0..boxed.scene().primitives().len())
         .map(PrimitiveId)
         .find(|&id| {
@@ -109,15 +129,96 @@ fn main() {
         rule: Arc::new(ConstantSurvival { q: 0.2 }),
     }));
     let cases = vec![
-        Case { name: "skewed camera: PT bsdf, furnace, 32×32 px × 256", scene: sphere.scene(), sensor: &camera, estimator: Box::new(PathTracer::bsdf()), expected: vec![l; 32 * 32], samples: 256, seeds, heavy: false },
-        Case { name: "tiny furnace: PT nee, 32 samples", scene: sphere.scene(), sensor: &meter, estimator: Box::new(PathTracer::nee()), expected: vec![l], samples: 32, seeds: 100 * seeds, heavy: false },
-        Case { name: "box: PT nee (area), radiance, 65 536", scene: boxed.scene(), sensor: &box_meter, estimator: Box::new(PathTracer::nee()), expected: vec![lb], samples: 65_536, seeds, heavy: true },
-        Case { name: "box: LT connect, wall, 65 536", scene: boxed.scene(), sensor: &box_wall, estimator: Box::new(ParticleTracer::connect()), expected: vec![PI * lb], samples: 65_536, seeds, heavy: true },
-        Case { name: "furnace: roulette q = 0.2 ≤ ρ², 65 536", scene: sphere.scene(), sensor: &meter, estimator: Box::new(low_q), expected: vec![l], samples: 65_536, seeds, heavy: true },
-        Case { name: "furnace: PT bsdf, radiance, 65 536", scene: sphere.scene(), sensor: &meter, estimator: Box::new(PathTracer::bsdf()), expected: vec![l], samples: 65_536, seeds, heavy: false },
-        Case { name: "furnace: PT mis-power, radiance, 65 536", scene: sphere.scene(), sensor: &meter, estimator: Box::new(PathTracer::mis_power()), expected: vec![l], samples: 65_536, seeds, heavy: false },
-        Case { name: "box: PT bsdf, radiance, 65 536", scene: boxed.scene(), sensor: &box_meter, estimator: Box::new(PathTracer::bsdf()), expected: vec![lb], samples: 65_536, seeds, heavy: false },
-        Case { name: "box: PT mis-power, radiance, 65 536", scene: boxed.scene(), sensor: &box_meter, estimator: Box::new(PathTracer::mis_power()), expected: vec![lb], samples: 65_536, seeds, heavy: false },
+        Case {
+            name: "skewed camera: PT bsdf, furnace, 32×32 px × 256",
+            scene: sphere.scene(),
+            sensor: &camera,
+            estimator: Box::new(PathTracer::bsdf()),
+            expected: vec![l; 32 * 32],
+            samples: 256,
+            seeds,
+            heavy: false,
+        },
+        Case {
+            name: "tiny furnace: PT nee, 32 samples",
+            scene: sphere.scene(),
+            sensor: &meter,
+            estimator: Box::new(PathTracer::nee()),
+            expected: vec![l],
+            samples: 32,
+            seeds: 100 * seeds,
+            heavy: false,
+        },
+        Case {
+            name: "box: PT nee (area), radiance, 65 536",
+            scene: boxed.scene(),
+            sensor: &box_meter,
+            estimator: Box::new(PathTracer::nee()),
+            expected: vec![lb],
+            samples: 65_536,
+            seeds,
+            heavy: true,
+        },
+        Case {
+            name: "box: LT connect, wall, 65 536",
+            scene: boxed.scene(),
+            sensor: &box_wall,
+            estimator: Box::new(ParticleTracer::connect()),
+            expected: vec![PI * lb],
+            samples: 65_536,
+            seeds,
+            heavy: true,
+        },
+        Case {
+            name: "furnace: roulette q = 0.2 ≤ ρ², 65 536",
+            scene: sphere.scene(),
+            sensor: &meter,
+            estimator: Box::new(low_q),
+            expected: vec![l],
+            samples: 65_536,
+            seeds,
+            heavy: true,
+        },
+        Case {
+            name: "furnace: PT bsdf, radiance, 65 536",
+            scene: sphere.scene(),
+            sensor: &meter,
+            estimator: Box::new(PathTracer::bsdf()),
+            expected: vec![l],
+            samples: 65_536,
+            seeds,
+            heavy: false,
+        },
+        Case {
+            name: "furnace: PT mis-power, radiance, 65 536",
+            scene: sphere.scene(),
+            sensor: &meter,
+            estimator: Box::new(PathTracer::mis_power()),
+            expected: vec![l],
+            samples: 65_536,
+            seeds,
+            heavy: false,
+        },
+        Case {
+            name: "box: PT bsdf, radiance, 65 536",
+            scene: boxed.scene(),
+            sensor: &box_meter,
+            estimator: Box::new(PathTracer::bsdf()),
+            expected: vec![lb],
+            samples: 65_536,
+            seeds,
+            heavy: false,
+        },
+        Case {
+            name: "box: PT mis-power, radiance, 65 536",
+            scene: boxed.scene(),
+            sensor: &box_meter,
+            estimator: Box::new(PathTracer::mis_power()),
+            expected: vec![lb],
+            samples: 65_536,
+            seeds,
+            heavy: false,
+        },
     ];
     println!("| case | variance | FAIL | INCONCLUSIVE | PASS | plain-t FAIL | tail flagged | shape unjudged |");
     println!("|---|---|---|---|---|---|---|---|");

@@ -134,7 +134,7 @@ fn a_malformed_suite_exits_2_naming_file_line_and_field() {
         stderr(&o)
     );
     let wall = TINY.replace(
-        "{\"samples\": 6000}",
+        "{\"samples\": 24000}",
         "{\"wall_time\": {\"seconds\": 1, \"max_samples\": 6000}}",
     );
     file(&dir, "wall.json", &wall);
@@ -272,7 +272,7 @@ fn ctrl_c_writes_a_partial_report() {
     let dir = scratch("interrupt");
     let long = TINY
         .replace(
-            "{\"samples\": 6000}",
+            "{\"samples\": 24000}",
             "{\"wall_time\": {\"seconds\": 60, \"max_samples\": 100000000000}}",
         )
         .replace("\"batch_size\": 128", "\"batch_size\": 4096");

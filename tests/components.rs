@@ -8,11 +8,11 @@
 //! family-wise (Holm) over each BSDF's 6 chi-square cases and its adjointness test;
 //! fixed seeds, so every verdict here is reproducible bit for bit.
 
+use furnace::components::LightSampling;
 use furnace::components::{
     bsdf_from_fns, sampler_from_fns, BsdfCheck, CheckKind, ComponentError, ComponentReport, Domain,
     LightCheck, Pictures, SamplerCheck, Verdict,
 };
-use furnace::components::LightSampling;
 use furnace::estimators::BySolidAngle;
 use furnace::scene::bsdf::{Bsdf, BsdfSample, Transport};
 use furnace::scene::shape::{Disk, Orientation, Shape, ShapePoint, Sphere};

@@ -29,6 +29,7 @@ fn report_json(suite: &ResolvedSuite, threads: usize) -> serde_json::Value {
                 &RunOptions {
                     seed: 5,
                     stop: &stop,
+                    family: None,
                 },
                 &Quiet,
             )
@@ -59,6 +60,7 @@ fn merged_shards_equal_the_unsharded_run_and_threads_do_not_matter() {
     let options = RunOptions {
         seed: 5,
         stop: &stop,
+        family: None,
     };
     for count in [3u64, 50] {
         let shards: Vec<ShardFile> = (0..count)
@@ -69,7 +71,7 @@ fn merged_shards_equal_the_unsharded_run_and_threads_do_not_matter() {
                 serde_json::from_str(&serde_json::to_string(&f).unwrap()).unwrap()
             })
             .collect();
-        let (suite, run) = merge_shards(shards).unwrap();
+        let (suite, run) = merge_shards(shards, None).unwrap();
         let merged = without_timing(serde_json::to_value(Report::new(&suite, &run)).unwrap());
         assert!(
             merged == whole,
@@ -85,31 +87,36 @@ fn incomplete_or_mixed_shards_are_refused() {
     let options = RunOptions {
         seed: 5,
         stop: &stop,
+        family: None,
     };
     let shard = |index, count| run_shard(&s, Shard { index, count }, &options, &Quiet).unwrap();
     let a = shard(0, 2);
-    let msg = merge_shards(vec![a.clone()]).unwrap_err().to_string();
+    let msg = merge_shards(vec![a.clone()], None).unwrap_err().to_string();
     assert_eq!(msg, "shard 1 of 2 is missing");
-    let msg = merge_shards(vec![a.clone(), a.clone()])
+    let msg = merge_shards(vec![a.clone(), a.clone()], None)
         .unwrap_err()
         .to_string();
     assert_eq!(msg, "shard 0 of 2 appears twice");
     let mut other = shard(1, 2);
     other.seed = 6;
-    let msg = merge_shards(vec![a.clone(), other])
+    let msg = merge_shards(vec![a.clone(), other], None)
         .unwrap_err()
         .to_string();
     assert!(msg.contains("seeds differ"), "{msg}");
     let mut cut = shard(1, 2);
     cut.jobs[0].replicas[1].pop();
-    let msg = merge_shards(vec![a.clone(), cut]).unwrap_err().to_string();
+    let msg = merge_shards(vec![a.clone(), cut], None)
+        .unwrap_err()
+        .to_string();
     assert!(
         msg.contains("replica 1") && msg.contains("is missing"),
         "{msg}"
     );
     let mut partial = shard(1, 2);
     partial.partial = true;
-    let msg = merge_shards(vec![a, partial]).unwrap_err().to_string();
+    let msg = merge_shards(vec![a, partial], None)
+        .unwrap_err()
+        .to_string();
     assert!(msg.contains("partial"), "{msg}");
 }
 

@@ -34,6 +34,7 @@ fn a_bias_budget_plans_its_power_and_catches_the_bug() {
         &RunOptions {
             seed: 3,
             stop: &stop,
+            family: None,
         },
         &Quiet,
     )
@@ -69,6 +70,7 @@ fn a_capped_bias_budget_says_so() {
         &RunOptions {
             seed: 3,
             stop: &stop,
+            family: None,
         },
         &Quiet,
     )
@@ -131,6 +133,7 @@ fn a_depth_limited_estimator_is_judged_against_the_truncated_sum() {
         &RunOptions {
             seed: 1,
             stop: &stop,
+            family: None,
         },
         &Quiet,
     )
@@ -168,4 +171,91 @@ fn a_depth_limited_estimator_without_a_truncated_closed_form_is_refused() {
             && e.contains("give the expected values"),
         "{e}"
     );
+}
+
+/// Six correct jobs at a per-case α of 0.5: chance alone fails some; a run-level Holm at
+/// 1e-4 holds the run's false-alarm rate there and fails none, while a planted bug still
+/// fails under it.
+const FAMILY_SUITE: &str = r#"{
+  "name": "family",
+  "cases": [
+    {
+      "name": "furnace",
+      "scene": {"furnace_sphere": {"radius": 1.0, "le": 1.0, "albedo": 0.5}},
+      "sensors": [
+        {"radiance_meter": {"position": [0.1, 0.2, -0.3], "direction": [0, 1, 0]}},
+        {"radiance_meter": {"position": [-0.2, 0.1, 0.3], "direction": [1, 0, 0]}},
+        {"irradiance_meter": {"primitive": 0, "region": "whole"}}
+      ],
+      "estimators": ["path_bsdf", "path_uniform", "path_mis_power", "path_nee"],
+      "budget": {"samples": 20000},
+      "alpha": 0.5,
+      "sensitivity": {"relative_bias": 0.2}
+    },
+    {
+      "name": "planted",
+      "scene": {"furnace_sphere": {"radius": 1.0, "le": 1.0, "albedo": 0.5}},
+      "sensors": [{"radiance_meter": {"position": [0.1, 0.2, -0.3], "direction": [0, 1, 0]}}],
+      "estimators": ["planted_missing_cosine"],
+      "budget": {"samples": 20000},
+      "alpha": 1e-4,
+      "sensitivity": {"relative_bias": 0.2}
+    }
+  ]
+}"#;
+
+#[test]
+fn a_run_level_correction_holds_the_runs_false_alarm_rate() {
+    use furnace::gate::{RunCorrection, RunFamily};
+    let suite = ResolvedSuite::from_text(FAMILY_SUITE.into(), Path::new("family.json")).unwrap();
+    let stop = AtomicBool::new(false);
+    let fails = |run: &furnace::suite::SuiteRun| {
+        run.outcomes
+            .iter()
+            .filter(|o| !o.planted && o.verdict == Verdict::Fail)
+            .count()
+    };
+    let own = run_suite(
+        &suite,
+        &RunOptions {
+            seed: 1,
+            stop: &stop,
+            family: None,
+        },
+        &Quiet,
+    )
+    .unwrap();
+    assert!(
+        fails(&own) > 0,
+        "at α = 0.5 some of 12 correct jobs fail by chance"
+    );
+    assert_eq!(own.family.correction, "none");
+    assert!(own.family.family_wise > 0.99, "{:?}", own.family);
+    let family = RunFamily {
+        alpha: 1e-4,
+        correction: RunCorrection::Holm,
+    };
+    let held = run_suite(
+        &suite,
+        &RunOptions {
+            seed: 1,
+            stop: &stop,
+            family: Some(family),
+        },
+        &Quiet,
+    )
+    .unwrap();
+    assert_eq!(
+        fails(&held),
+        0,
+        "{:?}",
+        held.outcomes.iter().map(|o| &o.reason).collect::<Vec<_>>()
+    );
+    assert!(held.outcomes.iter().any(|o| o
+        .reason
+        .as_deref()
+        .is_some_and(|r| r.contains("but not by Holm"))));
+    let planted = held.outcomes.iter().find(|o| o.planted).unwrap();
+    assert_eq!(planted.verdict, Verdict::Fail, "{:?}", planted.reason);
+    assert_eq!(held.family.family_wise, 1e-4);
 }

@@ -17,12 +17,17 @@ fn read(part: &Path) -> Result<ShardFile, String> {
     serde_json::from_str(&text).map_err(|e| format!("{}: not a shard file: {e}", file.display()))
 }
 
-pub fn merge(parts: Vec<PathBuf>, out: Option<PathBuf>, inconclusive: Inconclusive) -> ExitCode {
+pub fn merge(
+    parts: Vec<PathBuf>,
+    out: Option<PathBuf>,
+    inconclusive: Inconclusive,
+    family: Option<crate::gate::RunFamily>,
+) -> ExitCode {
     let shards = match parts.iter().map(|p| read(p)).collect::<Result<Vec<_>, _>>() {
         Ok(s) => s,
         Err(e) => return bad_input(e),
     };
-    let (suite, run) = match merge_shards(shards) {
+    let (suite, run) = match merge_shards(shards, family) {
         Ok(r) => r,
         Err(e) => return bad_input(e),
     };

@@ -61,6 +61,34 @@ pub enum Inconclusive {
     Fail,
 }
 
+/// A run-level correction on the command line.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum CorrectionArg {
+    /// Holm's step-down Bonferroni (any dependence).
+    #[default]
+    Holm,
+    /// Holm–Šidák (independent jobs).
+    HolmSidak,
+}
+
+/// `--family-alpha` and `--correction` as a run-level family, checked.
+pub(crate) fn run_family(
+    alpha: Option<f64>,
+    correction: CorrectionArg,
+) -> Result<Option<crate::gate::RunFamily>, String> {
+    let Some(alpha) = alpha else { return Ok(None) };
+    if !(alpha > 0.0 && alpha < 1.0) {
+        return Err(format!("--family-alpha {alpha} is outside (0, 1)"));
+    }
+    Ok(Some(crate::gate::RunFamily {
+        alpha,
+        correction: match correction {
+            CorrectionArg::Holm => crate::gate::RunCorrection::Holm,
+            CorrectionArg::HolmSidak => crate::gate::RunCorrection::HolmSidak,
+        },
+    }))
+}
+
 /// The exit status of a run with failures and inconclusive verdicts.
 pub(crate) fn exit_status(failed: bool, inconclusive: bool, rule: Inconclusive) -> ExitCode {
     match (failed, inconclusive, rule) {
@@ -94,6 +122,12 @@ pub enum Command {
         /// What an inconclusive verdict does to the exit status: `status` exits 3 when nothing failed, `pass` counts it as a pass, `fail` as a failure.
         #[arg(long, value_enum, default_value_t = Inconclusive::Status)]
         inconclusive: Inconclusive,
+        /// A run-level family-wise α over every job (overrides the suite's `family`): the probability that a correct build fails any job.
+        #[arg(long)]
+        family_alpha: Option<f64>,
+        /// The run-level correction with --family-alpha.
+        #[arg(long, value_enum, default_value_t = CorrectionArg::Holm)]
+        correction: CorrectionArg,
     },
     /// Merges the shards of a run into the report one unsharded run with the same seed gives.
     #[command(
@@ -109,6 +143,12 @@ pub enum Command {
         /// As for `run`.
         #[arg(long, value_enum, default_value_t = Inconclusive::Status)]
         inconclusive: Inconclusive,
+        /// As for `run`.
+        #[arg(long)]
+        family_alpha: Option<f64>,
+        /// As for `run`.
+        #[arg(long, value_enum, default_value_t = CorrectionArg::Holm)]
+        correction: CorrectionArg,
     },
     /// Lists the named scenes and their parameters, the sensors, the estimators, and which estimators apply where.
     #[command(after_help = "Example:\n  furnace list")]
@@ -162,19 +202,30 @@ pub fn main() -> ExitCode {
             threads,
             shard,
             inconclusive,
-        } => run::run(run::RunArgs {
-            suite,
-            out,
-            seed,
-            threads,
-            shard,
-            inconclusive,
-        }),
+            family_alpha,
+            correction,
+        } => match run_family(family_alpha, correction) {
+            Ok(family) => run::run(run::RunArgs {
+                suite,
+                out,
+                seed,
+                threads,
+                shard,
+                inconclusive,
+                family,
+            }),
+            Err(e) => bad_input(e),
+        },
         Command::Merge {
             parts,
             out,
             inconclusive,
-        } => merge::merge(parts, out, inconclusive),
+            family_alpha,
+            correction,
+        } => match run_family(family_alpha, correction) {
+            Ok(family) => merge::merge(parts, out, inconclusive, family),
+            Err(e) => bad_input(e),
+        },
         Command::List => {
             print!("{}", list::list());
             ExitCode::SUCCESS

@@ -17,6 +17,7 @@ pub struct RunArgs {
     pub threads: Option<usize>,
     pub shard: Option<ShardArg>,
     pub inconclusive: Inconclusive,
+    pub family: Option<crate::gate::RunFamily>,
 }
 
 /// The flag Ctrl-C sets: sampling stops between batches and what finished is reported.
@@ -47,7 +48,11 @@ pub fn run(args: RunArgs) -> ExitCode {
     };
     let seed = args.seed.unwrap_or(suite.suite.seed);
     let stop = stop_flag();
-    let options = RunOptions { seed, stop: &stop };
+    let options = RunOptions {
+        seed,
+        stop: &stop,
+        family: args.family,
+    };
     let base = PathBuf::from("reports").join(&suite.suite.name);
     match args.shard {
         None => {

@@ -22,8 +22,8 @@ use super::{
     ComponentReport, Domain, Histogram, Pictures, Verdict,
 };
 use crate::estimators::lights::EmitterSampling;
-use crate::scene::shape::ShapePoint;
 use crate::scene::shape::Shape;
+use crate::scene::shape::ShapePoint;
 use crate::space::sample::{Sampled, Warp};
 use crate::space::{Measure, Ray};
 use glam::{DVec2, DVec3};

@@ -47,7 +47,11 @@ impl Splats {
     pub fn new(measurements: usize, terms: usize) -> Self {
         let terms = terms.max(1);
         let cells = measurements * terms;
-        let sketches = if cells <= SKETCH_PER_CELL_UP_TO { cells } else { 1 };
+        let sketches = if cells <= SKETCH_PER_CELL_UP_TO {
+            cells
+        } else {
+            1
+        };
         let sketch = TailSketch::new(TAIL_CAPACITY).expect("the capacity is in range");
         Self {
             cells: vec![Cell::default(); cells],

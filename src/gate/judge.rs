@@ -12,8 +12,7 @@ use super::{holm_family, misplaced_reason, GateError, GateReport, Verdict};
 use crate::estimators::Estimate;
 use crate::stats::{
     normal_isf, one_sample_t_test, pooled_skewness, power, CannotJudge, Judgeable, NormalityRule,
-    StatsError,
-    ROUNDING_TOLERANCE,
+    StatsError, ROUNDING_TOLERANCE,
 };
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
@@ -303,9 +302,9 @@ pub fn judge(
             Some("every expected value is 0: a multiplicative bias of any size leaves them 0, so this test cannot detect one (measure something the estimator can see)".into()),
         )
     } else if !power.sufficient() {
-        let needed = power
-            .needed_samples
-            .map_or("more samples".into(), |n| format!("≈ {:.2e} samples", n as f64));
+        let needed = power.needed_samples.map_or("more samples".into(), |n| {
+            format!("≈ {:.2e} samples", n as f64)
+        });
         (
             Verdict::Inconclusive,
             Some(format!(
@@ -326,6 +325,7 @@ pub fn judge(
         expected: expected.to_vec(),
         tests,
         power: Some(power),
+        standing: standing.len(),
         unjudged,
         estimate: Some(est),
     })
@@ -344,7 +344,8 @@ fn unjudged_values(est: &Estimate, alpha: f64) -> Result<Vec<Unjudged>, GateErro
     // A spread at rounding level (an exact estimator) has no tail to fit: the fit to
     // rounding noise is meaningless.
     let rounding = |acc: &crate::stats::Accumulator| {
-        !(acc.std_dev() > ROUNDING_TOLERANCE * acc.mean().abs())
+        let sd = acc.std_dev();
+        sd.is_nan() || sd <= ROUNDING_TOLERANCE * acc.mean().abs()
     };
     let all_rounding = est.values.iter().all(rounding);
     let heavy: Vec<Option<String>> = est
@@ -361,7 +362,7 @@ fn unjudged_values(est: &Estimate, alpha: f64) -> Result<Vec<Unjudged>, GateErro
             // whose top values are one level plus rounding noise).
             let top = t.largest();
             let flat = match (top.first(), top.last()) {
-                (Some(&hi), Some(&lo)) => !(hi - lo > 1e-9 * hi.abs()),
+                (Some(&hi), Some(&lo)) => (hi - lo).is_nan() || hi - lo <= 1e-9 * hi.abs(),
                 _ => true,
             };
             // And a fitted k̂ ≥ 1 (an infinite mean) contradicts the finite integral every

@@ -19,12 +19,14 @@
 
 mod builder;
 mod compare;
+mod family;
 mod judge;
 mod outcome;
 mod plan;
 
 pub use builder::Gate;
 pub use compare::{compare_estimators, compare_with_plans, Comparison};
+pub use family::{apply_family, FamilyStatement, RunCorrection, RunFamily};
 pub use judge::{judge, power_statement, robust_t, PowerStatement, Sensitivity, Unjudged};
 pub use outcome::{CaseOutcome, JobLabels, MeasurementOutcome, SLOPE_LEVEL};
 pub use plan::{plan_comparison, plan_for_bias, ComparisonPlan, GatePlan};
@@ -141,6 +143,8 @@ pub struct GateReport {
     pub power: Option<PowerStatement>,
     /// The values the t test cannot judge, and why.
     pub unjudged: Vec<Unjudged>,
+    /// Rejections that stand (0 when none did, or nothing was tested).
+    pub standing: usize,
 }
 
 impl GateReport {
@@ -201,6 +205,7 @@ pub fn check_estimator(
             tests: Vec::new(),
             power: None,
             unjudged: Vec::new(),
+            standing: 0,
         });
     }
     let est = run_plan(scene, sensor, estimator, &config.plan, config.alpha)?;

@@ -86,6 +86,12 @@ pub struct CaseOutcome {
     /// The power the test had against the bias a pass claims to catch.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub power: Option<PowerStatement>,
+    /// Whether the verdict was the test's to make, and what it made: `Some(true)` a
+    /// rejection stood, `Some(false)` every value was judged and none was rejected;
+    /// `None` otherwise (not applicable, non-finite or misplaced samples, values the t test
+    /// cannot judge). A run-level correction re-decides only the `Some` ones.
+    #[serde(skip)]
+    pub tested: Option<bool>,
     /// Slope of `ln RMSE` against `ln N` (−1/2 for Monte Carlo) with its interval.
     pub convergence: Option<SlopeFit>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -137,6 +143,7 @@ impl CaseOutcome {
             efficiency: None,
             bias_plan: None,
             power: None,
+            tested: None,
             convergence: None,
             convergence_note: None,
             curve: Vec::new(),
@@ -185,12 +192,23 @@ impl CaseOutcome {
         }
         let t = pooled.seconds / samples.max(1) as f64;
         out.time_per_sample = Some(t);
+        let est_clean = est.non_finite() == 0 && est.misplaced == 0;
         match judge(est, job.expected, job.alpha, sensitivity) {
             Ok(g) => {
                 out.verdict = g.verdict;
                 out.reason = g.reason.clone();
                 out.p_value = g.p_value;
                 out.power = g.power;
+                out.tested = if est_clean && g.standing > 0 {
+                    Some(true)
+                } else if est_clean
+                    && g.unjudged.is_empty()
+                    && g.power.is_some_and(|p| p.achieved.is_some())
+                {
+                    Some(false)
+                } else {
+                    None
+                };
                 let worst = (0..g.tests.len())
                     .min_by(|&a, &b| g.tests[a].p_value.total_cmp(&g.tests[b].p_value))
                     .unwrap_or(0);

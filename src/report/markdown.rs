@@ -95,6 +95,18 @@ pub fn render(report: &Report, plots: &[((String, usize), Vec<String>)]) -> Stri
             String::new()
         }
     );
+    let f = &report.family;
+    let _ = writeln!(
+        out,
+        "A correct build fails some job of this run with probability {:.2e}: {} over {} tested jobs.\n",
+        f.family_wise,
+        if f.correction == "none" {
+            "each job at its case's α (1 − Π(1 − αᵢ); `--family-alpha` or the suite's `family` holds it at one α)".to_string()
+        } else {
+            format!("{} correction of every job's p-value", f.correction)
+        },
+        f.jobs
+    );
     if report.partial {
         let _ = writeln!(
             out,

@@ -11,8 +11,8 @@ mod summary;
 pub use format::{fmt_number, fmt_seconds};
 pub use plots::{error_plot, Against};
 
-use crate::gate::CaseOutcome;
 use crate::gate::Verdict;
+use crate::gate::{CaseOutcome, FamilyStatement};
 use crate::suite::{ResolvedSuite, SuiteRun};
 use serde::Serialize;
 use std::io::Write;
@@ -43,6 +43,8 @@ pub struct Report {
     pub shards: u64,
     pub seconds: f64,
     pub tally: Tally,
+    /// The run's false-alarm rate and the correction that holds it.
+    pub family: FamilyStatement,
     pub cases: Vec<CaseOutcome>,
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub not_run: Vec<String>,
@@ -72,6 +74,7 @@ impl Report {
             shards: run.shards,
             seconds: run.seconds,
             tally,
+            family: run.family.clone(),
             cases: run.outcomes.clone(),
             not_run: run.not_run.clone(),
         }

@@ -53,6 +53,23 @@ pub fn table(report: &Report) -> String {
         }
     }
     let t = &report.tally;
+    let f = &report.family;
+    let _ = writeln!(
+        out,
+        "run: a correct build fails some job with probability {:.2e} ({} over {} tested jobs{})",
+        f.family_wise,
+        if f.correction == "none" {
+            "each job at its case's α, 1 − Π(1 − αᵢ)".to_string()
+        } else {
+            format!("{} correction", f.correction)
+        },
+        f.jobs,
+        if f.correction == "none" {
+            "; --family-alpha holds it at one α"
+        } else {
+            ""
+        }
+    );
     let _ = writeln!(
         out,
         "{} passed, {} failed, {} inconclusive, {} not applicable{}{}",

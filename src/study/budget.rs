@@ -148,7 +148,9 @@ pub fn plan_bias(
         per_value_alpha,
         target_power,
     )?;
-    let needed = for_power.max(samples_to_judge(&pilot.values, per_value_alpha)?).max(2);
+    let needed = for_power
+        .max(samples_to_judge(&pilot.values, per_value_alpha)?)
+        .max(2);
     let samples = needed.min(max_samples).max(2);
     let achieved = power(
         relative_bias,

@@ -7,7 +7,7 @@
 use super::resolve::{ResolvedCase, ResolvedSuite};
 use super::shard::{ShardFile, ShardJob};
 use crate::estimators::{Applicability, BatchRecord};
-use crate::gate::{CaseOutcome, JobLabels};
+use crate::gate::{apply_family, CaseOutcome, FamilyStatement, JobLabels, RunFamily};
 use crate::runner::{seed, Shard};
 use crate::study::{drive, Job, JobPlan, Live, Source, Stopped, StudyError};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -32,6 +32,8 @@ impl Observer for Quiet {}
 pub struct RunOptions<'a> {
     pub seed: u64,
     pub stop: &'a AtomicBool,
+    /// A run-level correction overriding the suite's `family`.
+    pub family: Option<RunFamily>,
 }
 
 /// What a run (or a merge of shards) concluded.
@@ -46,6 +48,34 @@ pub struct SuiteRun {
     pub seconds: f64,
     /// How many shards it was merged from (1: an unsharded run).
     pub shards: u64,
+    /// The run's false-alarm rate and the correction that holds it.
+    pub family: FamilyStatement,
+}
+
+impl SuiteRun {
+    /// A run of nothing yet.
+    pub fn new(seed: u64, shards: u64) -> Self {
+        Self {
+            seed,
+            outcomes: Vec::new(),
+            interrupted: false,
+            not_run: Vec::new(),
+            seconds: 0.0,
+            shards,
+            family: FamilyStatement {
+                correction: "none".into(),
+                jobs: 0,
+                family_wise: 0.0,
+            },
+        }
+    }
+
+    /// Applies the suite's run-level correction (or `family`, which overrides it) and
+    /// states the run's false-alarm rate.
+    pub fn conclude(&mut self, family: Option<RunFamily>) -> Result<(), StudyError> {
+        self.family = apply_family(&mut self.outcomes, family)?;
+        Ok(())
+    }
 }
 
 #[derive(Debug, Error)]
@@ -172,14 +202,7 @@ pub fn run_suite(
     observer: &dyn Observer,
 ) -> Result<SuiteRun, StudyError> {
     let start = Instant::now();
-    let mut run = SuiteRun {
-        seed: options.seed,
-        outcomes: Vec::new(),
-        interrupted: false,
-        not_run: Vec::new(),
-        seconds: 0.0,
-        shards: 1,
-    };
+    let mut run = SuiteRun::new(options.seed, 1);
     let stop = || options.stop.load(Ordering::Relaxed);
     let sampled = |n| observer.sampled(n);
     for sj in jobs(suite, options.seed) {
@@ -217,6 +240,7 @@ pub fn run_suite(
         observer.job_finished(&outcome);
         run.outcomes.push(outcome);
     }
+    run.conclude(options.family.or(suite.suite.family))?;
     run.seconds = start.elapsed().as_secs_f64();
     Ok(run)
 }

@@ -128,19 +128,17 @@ fn check_shards(shards: &[ShardFile]) -> Result<(), MergeError> {
 }
 
 /// Merges the outputs of every shard of one run into what the unsharded run gives.
-pub fn merge_shards(shards: Vec<ShardFile>) -> Result<(ResolvedSuite, SuiteRun), MergeError> {
+/// `family` overrides the suite's run-level correction.
+pub fn merge_shards(
+    shards: Vec<ShardFile>,
+    family: Option<crate::gate::RunFamily>,
+) -> Result<(ResolvedSuite, SuiteRun), MergeError> {
     check_shards(&shards)?;
     let first = &shards[0];
     let suite = ResolvedSuite::from_text(first.suite_text.clone(), Path::new(&first.suite_file))?;
     let seed = first.seed;
-    let mut run = SuiteRun {
-        seed,
-        outcomes: Vec::new(),
-        interrupted: false,
-        not_run: Vec::new(),
-        seconds: shards.iter().map(|s| s.seconds).sum(),
-        shards: first.shard.count,
-    };
+    let mut run = SuiteRun::new(seed, first.shard.count);
+    run.seconds = shards.iter().map(|s| s.seconds).sum();
     for sj in jobs(&suite, seed) {
         if let Applicability::NotApplicable { reason } = &sj.applicability {
             run.outcomes.push(sj.not_applicable(reason.clone()));
@@ -190,5 +188,10 @@ pub fn merge_shards(shards: Vec<ShardFile>) -> Result<(ResolvedSuite, SuiteRun),
         outcome.seconds = parts.iter().map(|p| p.seconds).sum();
         run.outcomes.push(outcome);
     }
+    run.conclude(family.or(suite.suite.family))
+        .map_err(|source| MergeError::Study {
+            job: "the run's family-wise correction".into(),
+            source,
+        })?;
     Ok((suite, run))
 }

@@ -5,7 +5,7 @@ use super::estimators::EstimatorName;
 use super::locate::{JsonPath, Locator};
 use super::scenes::SceneSpec;
 use super::sensors::SensorSpec;
-use crate::gate::Sensitivity;
+use crate::gate::{RunFamily, Sensitivity};
 pub use crate::study::Budget;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
@@ -25,6 +25,11 @@ pub struct Suite {
     /// The seed of every random stream in the run (`--seed` overrides it).
     #[serde(default = "default_seed")]
     pub seed: u64,
+    /// A run-level correction over every job's p-value (e.g. `{"alpha": 1e-3}`, Holm):
+    /// the probability that a correct build fails any job of the run. Without it each
+    /// job is tested at its case's α and the report states the run's rate `1 − Π(1 − αᵢ)`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub family: Option<RunFamily>,
     pub cases: Vec<Case>,
 }
 
@@ -200,6 +205,15 @@ impl Suite {
 
     fn check(&self) -> Result<(), FieldError> {
         let root = JsonPath::root();
+        if let Some(f) = &self.family {
+            check::within(
+                &root.key("family"),
+                "alpha",
+                f.alpha,
+                |a| a > 0.0 && a < 1.0,
+                "(0, 1)",
+            )?;
+        }
         if self.name.is_empty()
             || !self
                 .name

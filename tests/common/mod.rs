@@ -20,7 +20,7 @@ pub const TINY: &str = r#"{
         {"irradiance_meter": {"primitive": 0, "region": "whole"}}
       ],
       "estimators": ["path_nee", "particle_connect"],
-      "budget": {"samples": 6000},
+      "budget": {"samples": 24000},
       "alpha": 1e-4,
       "sensitivity": {"relative_bias": 0.2},
       "replicas": 3,

@@ -353,11 +353,20 @@ pub fn run_cases(cases: Vec<Case>) -> Vec<Row> {
                     // The verdict must see it: inconclusive (the normality rule or the tail
                     // diagnosis), never a pass it cannot back nor a false alarm.
                     let config = GateConfig::new(
-                        Plan::new(seed(&format!("{} / {}", case.label(), n.short)), INFINITE_VARIANCE_SAMPLES),
+                        Plan::new(
+                            seed(&format!("{} / {}", case.label(), n.short)),
+                            INFINITE_VARIANCE_SAMPLES,
+                        ),
                         alpha(),
                     );
-                    let r = check_estimator(&case.scene, case.sensor.as_ref(), e, &case.expected, &config)
-                        .unwrap();
+                    let r = check_estimator(
+                        &case.scene,
+                        case.sensor.as_ref(),
+                        e,
+                        &case.expected,
+                        &config,
+                    )
+                    .unwrap();
                     assert_eq!(
                         r.verdict,
                         Verdict::Inconclusive,
