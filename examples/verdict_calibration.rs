@@ -4,8 +4,8 @@
 //! the plain t test's FAIL count (Holm over the values, no validity rule) beside it and
 //! how many runs the tail diagnosis flagged.
 //!
-//! `cargo run --release --example verdict_calibration -- [SEEDS]` (default 100; the tiny
-//! furnace runs 100 × SEEDS). Every run is a `gate::check_estimator` at α = 1e-4 with a
+//! `cargo run --release --example verdict_calibration -- [SEEDS] [NAME]` (default 100;
+//! the tiny furnace runs 100 × SEEDS; NAME keeps the cases whose name contains it). Every run is a `gate::check_estimator` at α = 1e-4 with a
 //! sensitivity of 50 % (so that power does not enter: the counts are about validity).
 
 use furnace::estimators::{
@@ -76,6 +76,9 @@ fn run(case: &Case) -> Counts {
             &config,
         )
         .expect("the gate runs");
+        if std::env::var("CALIB_SHOW").is_ok() && r.verdict == Verdict::Fail && c.fail < 3 {
+            eprintln!("{}: seed {seed}: {r}", case.name);
+        }
         match r.verdict {
             Verdict::Pass => c.pass += 1,
             Verdict::Fail => c.fail += 1,
@@ -99,6 +102,7 @@ fn main() {
         .nth(1)
         .and_then(|a| a.parse().ok())
         .unwrap_or(100);
+    let only: Option<String> = std::env::args().nth(2);
     let sphere = furnace_sphere(1.0, 1.0, 0.5).expect("furnace");
     let l = sphere.equilibrium_radiance();
     let camera = PinholeCamera::new(
@@ -222,7 +226,10 @@ fn main() {
     ];
     println!("| case | variance | FAIL | INCONCLUSIVE | PASS | plain-t FAIL | tail flagged | shape unjudged |");
     println!("|---|---|---|---|---|---|---|---|");
-    for case in &cases {
+    for case in cases
+        .iter()
+        .filter(|c| only.as_ref().is_none_or(|o| c.name.contains(o.as_str())))
+    {
         let c = run(case);
         let n = case.seeds;
         println!(

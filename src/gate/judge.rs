@@ -152,6 +152,9 @@ pub struct Unjudged {
     /// contributions, a heavy tail): the sign of the skewness, whose side of the
     /// studentized tail is the light one. `None` for a constant sample or too few samples.
     pub skew_sign: Option<f64>,
+    /// Too few samples, or all equal but too few to call exact: nothing about this value
+    /// can be concluded, whatever its deviation (a constant sample has no standard error).
+    pub unusable: bool,
 }
 
 impl Unjudged {
@@ -172,6 +175,9 @@ impl Unjudged {
     /// side of the skewness takes many large values, i.e. a shifted mean (de la Peña, Lai
     /// & Shao, *Self-Normalized Processes*, 2009, ch. 2).
     pub fn rejection_stands(&self, t: f64, per_value_alpha: f64) -> bool {
+        if self.unusable || !t.is_finite() {
+            return false;
+        }
         let light_side = self
             .skew_sign
             .is_some_and(|s| s != 0.0 && t.signum() == s.signum());
@@ -401,7 +407,26 @@ fn unjudged_values(est: &Estimate, alpha: f64) -> Result<Vec<Unjudged>, GateErro
         } else {
             0.0
         };
-        let judged = thresholds.judge(acc, skew);
+        // A spread at rounding level is a constant sample too (the rule tests M2 = 0).
+        let rounding_constant = acc.count() >= 2
+            && acc.nonzero() > 0
+            && acc.m2() > 0.0
+            && acc.std_dev() <= ROUNDING_TOLERANCE * acc.mean().abs();
+        let judged = if rounding_constant && acc.count() < thresholds.min_constant_samples {
+            Judgeable::CannotJudge(CannotJudge::ConstantSample {
+                count: acc.count(),
+                needed: thresholds.min_constant_samples,
+                rare: thresholds.rare_value,
+            })
+        } else {
+            thresholds.judge(acc, skew)
+        };
+        let unusable = matches!(
+            judged,
+            Judgeable::CannotJudge(
+                CannotJudge::TooFewSamples { .. } | CannotJudge::ConstantSample { .. }
+            )
+        );
         let unjudged = match judged {
             Judgeable::CannotJudge(
                 why @ (CannotJudge::Skewed { .. } | CannotJudge::FewContributions { .. }),
@@ -423,6 +448,7 @@ fn unjudged_values(est: &Estimate, alpha: f64) -> Result<Vec<Unjudged>, GateErro
                 index: i,
                 reason,
                 skew_sign,
+                unusable,
             });
         }
     }
