@@ -63,6 +63,14 @@
 //! The same gate rejects the integrator with `beta /= 0.8` left out (see
 //! `tests/gates/external.rs`, which runs both on the gate matrix's budgets).
 
+/// The vector types of the public API (`DVec3`, `DVec2`), re-exported so that a user's
+/// own glam version does not have to match furnace's.
+pub use glam;
+/// The random-number traits of the public API.
+pub use rand;
+/// The generator the estimators draw from (`Estimator::sample` takes it).
+pub use rand_pcg::Pcg64 as Generator;
+
 pub mod cli;
 pub mod components;
 pub mod estimators;
