@@ -21,6 +21,11 @@ pub trait DirectionSampler: Send + Sync + Debug {
     /// `p⊥` of [`DirectionSampler::sample`] at `sampled`.
     fn pdf(&self, bsdf: &dyn Bsdf, given: DVec3, sampled: DVec3, mode: Transport) -> f64;
     fn name(&self) -> String;
+    /// Whether it draws the directions of delta BSDFs ([`Bsdf::is_delta`]); one that
+    /// does not returns nothing but zero-valued directions there.
+    fn samples_deltas(&self) -> bool {
+        false
+    }
 }
 
 /// Uniform in projected solid angle on the side of the fixed direction (`p⊥ = 1/π`):
@@ -71,6 +76,9 @@ impl DirectionSampler for BsdfSampling {
     }
     fn name(&self) -> String {
         "BSDF sampling".into()
+    }
+    fn samples_deltas(&self) -> bool {
+        true
     }
 }
 

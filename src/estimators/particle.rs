@@ -190,6 +190,12 @@ impl Estimator for ParticleTracer {
     }
 
     fn applies(&self, scene: &Scene, sensor: &dyn Sensor) -> Applicability {
+        if scene.features().delta_bsdfs && !self.walk.directions.samples_deltas() {
+            return Applicability::not(format!(
+                "the scene has a delta BSDF (a smooth dielectric), whose mirror and refraction directions {} never draws",
+                self.walk.directions.name()
+            ));
+        }
         let d = sensor.deltas();
         if d.direction {
             return Applicability::not(format!(
@@ -295,7 +301,10 @@ impl ParticleTracer {
             let wc = frame.to_local(w_came);
             // f_s*(ω_n → ω_c) = f_s(ω_c → ω_n).
             let adjoint = |wn: DVec3| rules.adjoint_bsdf(bsdf, wn, wc);
-            if connects {
+            // No connection from a delta vertex (f_s* has no value at the sensor's
+            // direction); a landing after one is BSDF sampling's alone.
+            let connects_here = connects && !bsdf.is_delta();
+            if connects_here {
                 let u = DVec2::new(r.random(), r.random());
                 if let Some(c) = sensor.sample_connection(x.point, u) {
                     let wn = frame.to_local(c.direction);
@@ -309,12 +318,20 @@ impl ParticleTracer {
                     }
                 }
             }
-            connected = connects;
+            connected = connects_here;
             let u = DVec2::new(r.random(), r.random());
-            let Some(s) = walk.directions.sample(bsdf, wc, u, Transport::Importance) else {
+            let Some(s) =
+                rules.scatter(walk.directions.as_ref(), bsdf, wc, u, Transport::Importance)
+            else {
                 break;
             };
-            beta *= adjoint(s.direction) / rules.divisor_pdf(s.pdf);
+            // A delta lobe's adjoint mass comes with the sample (importance mode).
+            let f = if s.delta {
+                s.value
+            } else {
+                adjoint(s.direction)
+            };
+            beta *= f / rules.divisor_pdf(s.pdf);
             depth += 1;
             if !beta.is_finite() {
                 // The particle is undefined from here on and its splats cannot be placed:

@@ -228,7 +228,10 @@ impl PathTracer {
             }
             let frame = scene.frame(&x);
             let wo_local = frame.to_local(wo);
-            if next_event {
+            // A delta BSDF has no value at a light sample's direction: no next event there,
+            // and what the drawn direction finds is BSDF sampling's alone.
+            let next_event_here = next_event && !bsdf.is_delta();
+            if next_event_here {
                 let d = self.direct(
                     rules,
                     scene,
@@ -245,10 +248,13 @@ impl PathTracer {
                 }
             }
             let u = DVec2::new(rng.random(), rng.random());
-            let Some(s) = walk
-                .directions
-                .sample(bsdf, wo_local, u, Transport::Radiance)
-            else {
+            let Some(s) = rules.scatter(
+                walk.directions.as_ref(),
+                bsdf,
+                wo_local,
+                u,
+                Transport::Radiance,
+            ) else {
                 break;
             };
             beta *= s.value / rules.divisor_pdf(s.pdf);
@@ -267,7 +273,7 @@ impl PathTracer {
             prev = Some(Previous {
                 point: x.point,
                 pdf: s.pdf * s.direction.z.abs(),
-                next_event,
+                next_event: next_event_here,
             });
             ray = x.spawn(wi);
         }
@@ -290,6 +296,12 @@ impl Estimator for PathTracer {
 
     fn applies(&self, scene: &Scene, _sensor: &dyn Sensor) -> Applicability {
         let f = scene.features();
+        if f.delta_bsdfs && !self.walk.directions.samples_deltas() {
+            return Applicability::not(format!(
+                "the scene has a delta BSDF (a smooth dielectric), whose mirror and refraction directions {} never draws",
+                self.walk.directions.name()
+            ));
+        }
         if matches!(self.walk.next_event, NextEvent::None) {
             if f.delta_position_lights {
                 return Applicability::not(

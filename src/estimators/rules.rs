@@ -7,9 +7,10 @@
 //!
 //! `Rules` is public only in name (its module is private): no user can implement it.
 
+use super::directions::DirectionSampler;
 use super::mis::Heuristic;
-use crate::scene::bsdf::Bsdf;
-use glam::DVec3;
+use crate::scene::bsdf::{Bsdf, BsdfSample, Transport};
+use glam::{DVec2, DVec3};
 
 /// The factors of the weights of a walk (Veach 1997, ch. 4, 9 and 10). Each default
 /// method is the correct factor.
@@ -64,6 +65,21 @@ pub trait Rules {
     #[inline(always)]
     fn adjoint_bsdf(&self, bsdf: &dyn Bsdf, wn: DVec3, wc: DVec3) -> f64 {
         bsdf.eval_adjoint(wn, wc)
+    }
+
+    /// The direction a walk scatters into at a vertex, drawn by `directions` from `bsdf`
+    /// given the fixed direction (`mode` as in [`Bsdf::sample`]), with `f_s` (or, for a
+    /// delta lobe, its mass) and `p⊥` (or the lobe's probability).
+    #[inline(always)]
+    fn scatter(
+        &self,
+        directions: &dyn DirectionSampler,
+        bsdf: &dyn Bsdf,
+        given: DVec3,
+        u: DVec2,
+        mode: Transport,
+    ) -> Option<BsdfSample> {
+        directions.sample(bsdf, given, u, mode)
     }
 
     /// The depth at which a walk limited to `max_depth` bounces stops scattering.

@@ -97,6 +97,7 @@ impl SceneBuilder {
             reciprocal: self.primitives.iter().all(|p| p.bsdf.is_reciprocal()),
             energy_conserving: self.primitives.iter().all(|p| p.bsdf.conserves_energy()),
             scattering: self.primitives.iter().any(|p| !p.bsdf.is_black()),
+            delta_bsdfs: self.primitives.iter().any(|p| p.bsdf.is_delta()),
         };
         let mut total = 0.0;
         let area_cdf = self

@@ -27,6 +27,9 @@ pub struct SceneFeatures {
     pub energy_conserving: bool,
     /// Some BSDF is not black: light can bounce.
     pub scattering: bool,
+    /// Some BSDF is a delta (a smooth dielectric): only BSDF sampling finds its
+    /// directions, so uniform direction sampling cannot see through it.
+    pub delta_bsdfs: bool,
 }
 
 impl SceneFeatures {

@@ -3,16 +3,19 @@
 //! (Veach 1997, ch. 3 and 5).
 //!
 //! Directions are in the local frame of the geometric normal (`z = n_g`, built by
-//! [`crate::space::Frame::from_normal`]). Every BSDF here is two-sided and reflects only:
-//! `f_s ≠ 0` needs `ωi` and `ωo` on the same side of the surface. A new BSDF implements
-//! [`Bsdf`].
+//! [`crate::space::Frame::from_normal`]). Every BSDF here but the dielectric is two-sided
+//! and reflects only: `f_s ≠ 0` needs `ωi` and `ωo` on the same side of the surface. The
+//! [`SmoothDielectric`] also refracts, and is a delta BSDF ([`Bsdf::is_delta`]). A new
+//! BSDF implements [`Bsdf`].
 
 mod black;
+mod dielectric;
 mod lambertian;
 mod outgoing_lobe;
 mod shading_normal;
 
 pub use black::Black;
+pub use dielectric::{fresnel_dielectric, Interface, SmoothDielectric};
 pub use lambertian::Lambertian;
 pub use outgoing_lobe::OutgoingLobe;
 pub use shading_normal::ShadingNormalLambertian;
@@ -30,12 +33,16 @@ pub enum Transport {
 }
 
 /// A sampled direction, the BSDF value `f_s(ωi → ωo)` for the pair it completes, and
-/// its pdf with respect to projected solid angle `σ⊥`.
+/// its pdf with respect to projected solid angle `σ⊥`. For a delta lobe (`delta`) the
+/// direction is an atom: `value` is the mass of `f_s`'s delta in the drawn direction and
+/// `pdf` the probability of drawing that lobe, so the weight is still `value/pdf`, but
+/// neither is a density and `f_s` cannot be re-evaluated there ([`Bsdf::eval`] is 0).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BsdfSample {
     pub direction: DVec3,
     pub value: f64,
     pub pdf: f64,
+    pub delta: bool,
 }
 
 /// A bidirectional scattering distribution function.
@@ -92,6 +99,20 @@ pub trait Bsdf: Send + Sync + Debug {
         false
     }
 
+    /// Whether `f_s` is made of deltas only (specular reflection and refraction): its
+    /// [`Bsdf::eval`] and [`Bsdf::pdf`] are 0 and only [`Bsdf::sample`] finds its
+    /// directions. Next-event estimation and connections skip such vertices, and MIS
+    /// gives what is found after one to BSDF sampling alone.
+    fn is_delta(&self) -> bool {
+        false
+    }
+
+    /// The BSDF as a [`SmoothDielectric`], where it is one (so that code checking a
+    /// dielectric's factors, e.g. the planted-bug rules, can read its `η`).
+    fn as_dielectric(&self) -> Option<&SmoothDielectric> {
+        None
+    }
+
     /// Short name for reports and [`crate::scene::SceneFeatures`].
     fn name(&self) -> &'static str;
 }
@@ -121,6 +142,7 @@ pub fn complete_sample<B: Bsdf + ?Sized>(
         direction: sampled,
         value: bsdf.eval_pair(given, sampled, mode),
         pdf,
+        delta: false,
     })
 }
 
@@ -129,6 +151,8 @@ pub(crate) fn same_side(a: DVec3, b: DVec3) -> bool {
     a.z * b.z > 0.0
 }
 
+#[cfg(test)]
+mod dielectric_tests;
 #[cfg(test)]
 mod energy_tests;
 #[cfg(test)]
