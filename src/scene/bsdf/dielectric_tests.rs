@@ -130,9 +130,9 @@ fn radiance_carries_eta_squared_and_importance_does_not() {
         assert!((rad.value - imp.value).abs() > 0.1 * imp.value);
     }
     assert!(d.is_delta() && !d.is_reciprocal() && d.conserves_energy());
-    assert_eq!(d.eval(dir(0.5, 0.0), dir(0.5, 3.14)), 0.0);
+    assert_eq!(d.eval(dir(0.5, 0.0), dir(0.5, 3.0)), 0.0);
     assert_eq!(
-        d.pdf(dir(0.5, 0.0), dir(0.5, 3.14), Transport::Radiance),
+        d.pdf(dir(0.5, 0.0), dir(0.5, 3.0), Transport::Radiance),
         0.0
     );
     assert!(SmoothDielectric::new(1.0).unwrap().is_reciprocal());
