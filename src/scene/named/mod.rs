@@ -2,6 +2,7 @@
 //! measurements it knows in closed form through [`AnalyticScene`].
 
 mod beam;
+mod dielectric_sphere;
 mod disk_light;
 mod furnace;
 mod lambert;
@@ -11,6 +12,7 @@ mod rect_light;
 mod zoned_sphere;
 
 pub use beam::PlaneUnderBeam;
+pub use dielectric_sphere::{dielectric_sphere_in_furnace, DielectricSphereInFurnace};
 pub use disk_light::{disk_configuration_factor, PlaneUnderDisk};
 pub use furnace::{furnace_box, furnace_sphere, Furnace};
 pub use lambert::polygon_irradiance;
@@ -43,6 +45,8 @@ pub trait AnalyticScene: Send + Sync {
     }
 }
 
+#[cfg(test)]
+mod dielectric_sphere_tests;
 #[cfg(test)]
 mod light_quadrature_tests;
 #[cfg(test)]
