@@ -22,6 +22,8 @@ pub use transport::{t, t_adjoint, NeumannSum, TransportPower};
 #[cfg(test)]
 mod adjointness_tests;
 #[cfg(test)]
+mod dielectric_tests;
+#[cfg(test)]
 mod furnace_tests;
 #[cfg(test)]
 mod test_support;

@@ -14,9 +14,10 @@ fn the_family_fits_its_bound() {
     let identity = identity_cases().len();
     let calibration = 1;
     let external = 3; // external.rs 2, closed_form.rs 1
-    let total = matrix + walks + identity + calibration + external;
+    let dielectric = super::dielectric::dielectric_gate_count();
+    let total = matrix + walks + identity + calibration + external + dielectric;
     println!(
-        "FAMILY | {total} tests of correct estimators (matrix {matrix}, walks {walks}, identity {identity}, calibration {calibration}, external {external}) ≤ {GATE_BOUND}: α = {:.3e} each, family-wise ≤ {FAMILY_ALPHA}",
+        "FAMILY | {total} tests of correct estimators (matrix {matrix}, walks {walks}, identity {identity}, calibration {calibration}, external {external}, dielectric {dielectric}) ≤ {GATE_BOUND}: α = {:.3e} each, family-wise ≤ {FAMILY_ALPHA}",
         alpha()
     );
     assert!(

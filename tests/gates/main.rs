@@ -5,6 +5,7 @@ mod calibration;
 mod cases;
 mod closed;
 mod closed_form;
+mod dielectric;
 mod external;
 mod family;
 mod identity;

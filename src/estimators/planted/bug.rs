@@ -23,6 +23,15 @@ pub enum PlantedBug {
     ForwardBsdfInAdjoint,
     /// One bounce more than the depth limit allows.
     DepthOffByOne,
+    /// A dielectric's refraction in the adjoint walk without the `(η_d/η_g)²` that makes
+    /// `f_s*` of `f_s`.
+    EtaSquaredMissingInAdjoint,
+    /// The radiance's `(η_t/η_i)²` applied to importance (particles) too.
+    EtaSquaredInBothModes,
+    /// A dielectric's Fresnel reflectance evaluated with the cosine on the wrong side.
+    FresnelCosineWrongSide,
+    /// Total internal reflection treated as absorption.
+    TirAsAbsorption,
 }
 
 impl PlantedBug {
@@ -36,6 +45,10 @@ impl PlantedBug {
             PlantedBug::EmissionCountedTwice => "EmissionCountedTwice",
             PlantedBug::ForwardBsdfInAdjoint => "ForwardBsdfInAdjoint",
             PlantedBug::DepthOffByOne => "DepthOffByOne",
+            PlantedBug::EtaSquaredMissingInAdjoint => "EtaSquaredMissingInAdjoint",
+            PlantedBug::EtaSquaredInBothModes => "EtaSquaredInBothModes",
+            PlantedBug::FresnelCosineWrongSide => "FresnelCosineWrongSide",
+            PlantedBug::TirAsAbsorption => "TirAsAbsorption",
         }
     }
 }

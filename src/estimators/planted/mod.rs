@@ -7,19 +7,21 @@
 //! [`PlantedBug`]) and names itself `planted::<Bug> — <base>`.
 
 mod bug;
+mod dielectric;
 
 pub use bug::PlantedBug;
 
+use super::directions::DirectionSampler;
 use super::estimate::Diagnostic;
 use super::estimator::{Applicability, Estimator};
 use super::mis::Heuristic;
 use super::rules::Rules;
 use super::splats::Splats;
 use super::{ParticleTracer, PathTracer};
-use crate::scene::bsdf::Bsdf;
+use crate::scene::bsdf::{Bsdf, BsdfSample, Transport};
 use crate::scene::Scene;
 use crate::sensors::Sensor;
-use glam::DVec3;
+use glam::{DVec2, DVec3};
 use rand_pcg::Pcg64;
 
 mod sealed {
@@ -231,6 +233,88 @@ planted!(
     {
         fn depth_limit(&self, max_depth: usize) -> usize {
             max_depth + 1
+        }
+    }
+);
+
+planted!(
+    /// The adjoint walk refracts with the forward BSDF's mass `(η_g/η_d)² (1 − F)`: the
+    /// factor `(η_d/η_g)²` by which `f_s*` differs from `f_s` at a refraction
+    /// (`f_s* = (η_i/η_o)² f_s`, Veach 1997, eq. 5.13) is missing. A particle entering
+    /// glass of index `n` from air loses `1/n²` of its power. Default base: particle
+    /// tracing with connections.
+    EtaSquaredMissingInAdjoint, ParticleTracer, ParticleTracer::connect(),
+    |_me| PlantedBug::EtaSquaredMissingInAdjoint,
+    {
+        fn scatter(
+            &self,
+            directions: &dyn DirectionSampler,
+            bsdf: &dyn Bsdf,
+            given: DVec3,
+            u: DVec2,
+            mode: Transport,
+        ) -> Option<BsdfSample> {
+            dielectric::importance_refraction_times(directions, bsdf, given, u, mode, |e| 1.0 / (e * e))
+        }
+    }
+);
+
+planted!(
+    /// The radiance factor `(η_t/η_i)²` of light crossing from index `η_i` into `η_t`
+    /// applied in the importance walk too: a particle entering glass of index `n`
+    /// gains `n²`. Default base: particle tracing with connections.
+    EtaSquaredInBothModes, ParticleTracer, ParticleTracer::connect(),
+    |_me| PlantedBug::EtaSquaredInBothModes,
+    {
+        fn scatter(
+            &self,
+            directions: &dyn DirectionSampler,
+            bsdf: &dyn Bsdf,
+            given: DVec3,
+            u: DVec2,
+            mode: Transport,
+        ) -> Option<BsdfSample> {
+            dielectric::importance_refraction_times(directions, bsdf, given, u, mode, |e| e * e)
+        }
+    }
+);
+
+planted!(
+    /// The Fresnel reflectance evaluated with the cosine on the wrong side: light on the
+    /// back (`−z`) side of a dielectric gets the reflectance of the front side at the same
+    /// `|cos θ|` (the index ratio not flipped; where the front side would reflect totally,
+    /// it reflects everything). Default base: particle tracing with connections.
+    FresnelCosineWrongSide, ParticleTracer, ParticleTracer::connect(),
+    |_me| PlantedBug::FresnelCosineWrongSide,
+    {
+        fn scatter(
+            &self,
+            directions: &dyn DirectionSampler,
+            bsdf: &dyn Bsdf,
+            given: DVec3,
+            u: DVec2,
+            mode: Transport,
+        ) -> Option<BsdfSample> {
+            dielectric::fresnel_front_side(directions, bsdf, given, u, mode)
+        }
+    }
+);
+
+planted!(
+    /// Total internal reflection treated as absorption: where no refracted direction
+    /// exists the walk ends. Default base: BSDF-sampling path tracing.
+    TirAsAbsorption, PathTracer, PathTracer::bsdf(),
+    |_me| PlantedBug::TirAsAbsorption,
+    {
+        fn scatter(
+            &self,
+            directions: &dyn DirectionSampler,
+            bsdf: &dyn Bsdf,
+            given: DVec3,
+            u: DVec2,
+            mode: Transport,
+        ) -> Option<BsdfSample> {
+            dielectric::tir_absorbs(directions, bsdf, given, u, mode)
         }
     }
 );

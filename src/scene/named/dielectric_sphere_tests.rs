@@ -13,7 +13,6 @@
 //! `A ← F W + (1 − F) B/n²`, `B ← F B + n² (1 − F) W`.
 //! Started from 0 its iterates are the partial sums of the Neumann series.
 
-use super::dielectric_sphere::{BALL, WALL};
 use super::*;
 use crate::scene::error::SceneResult;
 use crate::scene::SurfacePoint;
@@ -34,7 +33,7 @@ fn neumann_iteration_confirms_the_closed_forms() {
     let (radius, le, rho, a, n) = (1.0, 1.3, 0.6, 0.45, 1.5);
     let scene = dielectric_sphere_in_furnace(radius, le, rho, DVec3::ZERO, a, n).unwrap();
     let m = 4000;
-    let alpha = (a / radius as f64).asin();
+    let alpha = (a / radius).asin();
     let dpsi = alpha / m as f64;
     let psi: Vec<f64> = (0..m).map(|i| (i as f64 + 0.5) * dpsi).collect();
     let fres: Vec<f64> = psi

@@ -12,7 +12,7 @@ mod rect_light;
 mod zoned_sphere;
 
 pub use beam::PlaneUnderBeam;
-pub use dielectric_sphere::{dielectric_sphere_in_furnace, DielectricSphereInFurnace};
+pub use dielectric_sphere::{dielectric_sphere_in_furnace, DielectricSphereInFurnace, BALL, WALL};
 pub use disk_light::{disk_configuration_factor, PlaneUnderDisk};
 pub use furnace::{furnace_box, furnace_sphere, Furnace};
 pub use lambert::polygon_irradiance;

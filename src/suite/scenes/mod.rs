@@ -1,10 +1,12 @@
 //! The scenes a suite can name: each named analytic scene with its parameters (defaults
 //! in `Default`), or a scene built from a list of primitives ([`primitives`]).
 
+mod dielectric;
 mod enclosures;
 mod planes;
 mod primitives;
 
+pub use dielectric::DielectricSphereSpec;
 pub use enclosures::{
     FurnaceBoxSpec, FurnaceSphereSpec, PartlyEmittingSphereSpec, SplitSphereSpec, ZoneSpec,
 };
@@ -65,6 +67,8 @@ registry! {
         "plane_under_point_light" => PlaneUnderPointLight(PlaneUnderPointLightSpec),
         /// A Lambertian plane under a collimated beam.
         "plane_under_beam" => PlaneUnderBeam(PlaneUnderBeamSpec),
+        /// A smooth dielectric ball (index `index`) inside the furnace sphere.
+        "dielectric_sphere_in_furnace" => DielectricSphereInFurnace(DielectricSphereSpec),
         /// A scene from a list of primitives, materials and emitters: no closed form, so the
         /// case gives its expected values.
         "primitives" => Primitives(CustomScene),

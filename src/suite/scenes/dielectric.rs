@@ -1,0 +1,113 @@
+//! `dielectric_sphere_in_furnace`: a smooth dielectric ball inside the furnace sphere
+//! (issue 15; closed forms in [`crate::scene::named::DielectricSphereInFurnace`]).
+
+use super::{BuiltScene, SceneRecipe};
+use crate::scene::named::dielectric_sphere_in_furnace;
+use crate::scene::SceneError;
+use crate::suite::error::{check, FieldError};
+use crate::suite::locate::JsonPath;
+use crate::suite::sensors::{IrradianceMeterSpec, RadianceMeterSpec, RegionSpec, SensorSpec};
+use glam::DVec3;
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+
+/// `dielectric_sphere_in_furnace`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(default, deny_unknown_fields)]
+pub struct DielectricSphereSpec {
+    /// The furnace's radius, in (0, ∞).
+    pub radius: f64,
+    /// Emitted radiance of the wall, in [0, ∞).
+    pub le: f64,
+    /// Lambertian albedo of the wall, in [0, 1).
+    pub albedo: f64,
+    /// Centre of the ball (primitive 1); `|ball_center| + ball_radius < radius`.
+    pub ball_center: [f64; 3],
+    /// Radius of the ball, in (0, radius).
+    pub ball_radius: f64,
+    /// Refractive index of the ball relative to the air around it, in [0.01, 100].
+    pub index: f64,
+}
+
+impl Default for DielectricSphereSpec {
+    fn default() -> Self {
+        Self {
+            radius: 1.0,
+            le: 1.0,
+            albedo: 0.5,
+            ball_center: [0.1, 0.05, 0.0],
+            ball_radius: 0.45,
+            index: 1.5,
+        }
+    }
+}
+
+impl SceneRecipe for DielectricSphereSpec {
+    fn closed_form(&self) -> &'static str {
+        "L = Le/(1 − ρ) in the air, n² Le/(1 − ρ) in the glass (0 on chords trapped by total internal reflection); E = π Le/(1 − ρ) on the wall and on the ball's inner side"
+    }
+    fn check(&self, at: &JsonPath) -> Result<(), FieldError> {
+        check::positive(at, "radius", self.radius)?;
+        check::non_negative(at, "le", self.le)?;
+        check::albedo_below_one(at, "albedo", self.albedo)?;
+        check::point(at, "ball_center", self.ball_center)?;
+        check::positive(at, "ball_radius", self.ball_radius)?;
+        check::within(
+            at,
+            "index",
+            self.index,
+            |n| (1e-2..=100.0).contains(&n),
+            "[0.01, 100]",
+        )?;
+        let reach = DVec3::from(self.ball_center).length() + self.ball_radius;
+        if reach >= self.radius * (1.0 - 1e-6) {
+            return Err(FieldError::new(
+                at.key("ball_radius"),
+                format!(
+                    "the ball reaches {reach} from the centre: it must lie strictly inside the furnace (|ball_center| + ball_radius < radius = {})",
+                    self.radius
+                ),
+            ));
+        }
+        Ok(())
+    }
+    fn build(&self) -> Result<BuiltScene, SceneError> {
+        Ok(BuiltScene::analytic(dielectric_sphere_in_furnace(
+            self.radius,
+            self.le,
+            self.albedo,
+            DVec3::from(self.ball_center),
+            self.ball_radius,
+            self.index,
+        )?))
+    }
+    /// A meter in the air looking at the ball, one in the glass on a chord at
+    /// `a/(2 max(n, 1))` from its centre (never trapped: that needs `b > a/n`), and irradiance
+    /// meters on the wall and on the ball's inner side (particle tracers only: a path
+    /// started there on a trapped chord reflects forever).
+    fn example_sensors(&self) -> Vec<SensorSpec> {
+        let c = DVec3::from(self.ball_center);
+        let outside = DVec3::new(
+            0.0,
+            0.0,
+            -0.5 * (self.radius + c.length() + self.ball_radius),
+        );
+        let inside = c + DVec3::new(self.ball_radius / (2.0 * self.index.max(1.0)), 0.0, 0.0);
+        vec![
+            SensorSpec::RadianceMeterSpec(RadianceMeterSpec {
+                position: outside.to_array(),
+                direction: (c - outside).to_array(),
+                on_primitive: None,
+            }),
+            SensorSpec::RadianceMeterSpec(RadianceMeterSpec {
+                position: inside.to_array(),
+                direction: [0.0, 1.0, 0.2],
+                on_primitive: None,
+            }),
+            SensorSpec::IrradianceMeterSpec(IrradianceMeterSpec {
+                primitive: 0,
+                region: RegionSpec::Whole,
+            }),
+        ]
+    }
+}
