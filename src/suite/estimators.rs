@@ -137,6 +137,26 @@ pub static ESTIMATORS: &[EstimatorEntry] = &[
         "PLANTED BUG: path_bsdf limited to 3 bounces that allows a 4th (the base itself is biased against the full closed form)",
         planted::DepthOffByOne::new()
     ),
+    row!(
+        "planted_eta_squared_missing_in_adjoint",
+        "PLANTED BUG: particle_connect refracting with the forward BSDF's mass (η_g/η_d)²(1 − F), without the factor that makes f_s* of f_s (shows inside a dielectric)",
+        planted::EtaSquaredMissingInAdjoint::new()
+    ),
+    row!(
+        "planted_eta_squared_in_both_modes",
+        "PLANTED BUG: particle_connect carrying the radiance factor (η_t/η_i)² across a dielectric (shows inside a dielectric)",
+        planted::EtaSquaredInBothModes::new()
+    ),
+    row!(
+        "planted_fresnel_cosine_wrong_side",
+        "PLANTED BUG: particle_connect with a dielectric's Fresnel reflectance evaluated with the cosine on the wrong side (index ratio not flipped on the back side)",
+        planted::FresnelCosineWrongSide::new()
+    ),
+    row!(
+        "planted_tir_as_absorption",
+        "PLANTED BUG: path_bsdf ending the path where a dielectric reflects totally (invisible in a sphere: TIR there only on trapped chords)",
+        planted::TirAsAbsorption::new()
+    ),
 ];
 
 /// An estimator's name in a suite file, checked against [`ESTIMATORS`] when read.
@@ -207,7 +227,7 @@ impl JsonSchema for EstimatorName {
 mod tests {
     use super::*;
 
-    /// The planted status comes from the estimator: exactly the seven planted rows say
+    /// The planted status comes from the estimator: exactly the eleven planted rows say
     /// they are planted, each with its own bug, and no correct row does. (It fails if a
     /// planted type forgets to report its bug, or a correct estimator reports one.)
     #[test]
@@ -226,7 +246,11 @@ mod tests {
                 "MisWeightsNotSummingToOne",
                 "EmissionCountedTwice",
                 "ForwardBsdfInAdjoint",
-                "DepthOffByOne"
+                "DepthOffByOne",
+                "EtaSquaredMissingInAdjoint",
+                "EtaSquaredInBothModes",
+                "FresnelCosineWrongSide",
+                "TirAsAbsorption"
             ],
             "{planted:?}"
         );
