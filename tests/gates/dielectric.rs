@@ -21,7 +21,9 @@
 //! tracer and the ball's inner meter (where no connection can be made: every vertex
 //! before a landing is a delta one, so it is a landing estimator). Total internal
 //! reflection happens in a ball only on chords trapped forever, which no walk from the
-//! wall reaches: `TirAsAbsorption` is not gated here (stated in the report).
+//! wall reaches: `TirAsAbsorption` is gated on the glass box
+//! (`dielectric_box_in_furnace`, [`box_cases`]), where rays that reach the wall do
+//! reflect totally.
 //!
 //! Path tracers are not run on the ball's inner meter: its rays along trapped chords
 //! (incidence beyond the critical angle) reflect with weight 1 forever, and roulette with
@@ -31,14 +33,16 @@ use super::budget::{self, achieved_power, alpha, seed};
 use super::cases::Case;
 use furnace::estimators::planted::{
     EmissionCountedTwice, EtaSquaredInBothModes, EtaSquaredMissingInAdjoint,
-    FresnelCosineWrongSide, MissingCosine, PdfOffByFactor,
+    FresnelCosineWrongSide, MissingCosine, PdfOffByFactor, TirAsAbsorption,
 };
 use furnace::estimators::{estimate, Applicability, Estimator, ParticleTracer, PathTracer};
 use furnace::gate::{
     check_estimator, compare_with_plans, plan_comparison, plan_for_bias, GateConfig, Verdict,
 };
 use furnace::runner::Plan;
-use furnace::scene::named::{dielectric_sphere_in_furnace, AnalyticScene, BALL, WALL};
+use furnace::scene::named::{
+    dielectric_box_in_furnace, dielectric_sphere_in_furnace, AnalyticScene, BALL, WALL,
+};
 use furnace::sensors::{IrradianceMeter, RadianceMeter, Sensor};
 use glam::DVec3;
 use std::f64::consts::PI;
@@ -91,6 +95,50 @@ pub fn dielectric_cases() -> [Case; 4] {
         i += 1;
         case(sensor, e)
     })
+}
+
+const BOX_NAME: &str =
+    "dielectric box in furnace (R 1, Le 1, ρ 0.5; n 1.5, [−0.3, 0.35] × [−0.25, 0.3] × [−0.35, 0.25])";
+
+/// The glass box (`dielectric_box_in_furnace`): a radiance meter in the glass along
+/// `(0.8, 0.55, 0.24)`, which leaves by an `x` face (`|d_x| = 0.8 > cos θc = 0.745`) and
+/// reflects totally off the `y` and `z` faces (`n² L∞ = 4.5`; with total internal
+/// reflection as absorption the series gives 3.99, −11%: `dielectric_box_tests`), and the
+/// wall's irradiance meter (`π L∞`).
+pub fn box_cases() -> [Case; 2] {
+    let (min, max) = (DVec3::new(-0.3, -0.25, -0.35), DVec3::new(0.35, 0.3, 0.25));
+    let s = dielectric_box_in_furnace(1.0, 1.0, 0.5, min, max, 1.5).unwrap();
+    let scene = s.scene().clone();
+    let d = DVec3::new(0.8, 0.55, 0.24);
+    assert!(!s.trapped(d));
+    let sensors: [Arc<dyn Sensor>; 2] = [
+        Arc::new(RadianceMeter::new(DVec3::new(0.02, 0.03, -0.04), d).unwrap()),
+        Arc::new(IrradianceMeter::whole(&scene, WALL).unwrap()),
+    ];
+    let hand = [s.glass_radiance(), PI * s.air_radiance()];
+    let mut i = 0;
+    sensors.map(|sensor| {
+        let e = sensor.closed_form(&s).unwrap();
+        assert!(
+            (e[0] - hand[i]).abs() < 1e-12 * hand[i],
+            "{}: {e:?}",
+            sensor.name()
+        );
+        i += 1;
+        Case {
+            scene_name: BOX_NAME,
+            scene: scene.clone(),
+            sensor,
+            expected: e,
+            bounces: Vec::new(),
+            planted_sensor: None,
+        }
+    })
+}
+
+/// The sphere's four cases, then the box's two.
+fn all_dielectric_cases() -> Vec<Case> {
+    dielectric_cases().into_iter().chain(box_cases()).collect()
 }
 
 type Gate = (
@@ -158,6 +206,30 @@ fn gates() -> Vec<Gate> {
                 b(FresnelCosineWrongSide::new()),
             ],
         ),
+        (
+            4,
+            "PT bsdf",
+            b(PathTracer::bsdf()),
+            vec![
+                b(TirAsAbsorption::new()),
+                b(PdfOffByFactor::on(PathTracer::bsdf())),
+            ],
+        ),
+        (
+            4,
+            "PT mis-power",
+            b(PathTracer::mis_power()),
+            vec![
+                b(TirAsAbsorption::on(PathTracer::mis_power())),
+                b(MissingCosine::on(PathTracer::mis_power())),
+            ],
+        ),
+        (
+            5,
+            "LT connect",
+            b(ParticleTracer::connect()),
+            vec![b(EmissionCountedTwice::on(ParticleTracer::connect()))],
+        ),
     ]
 }
 
@@ -168,7 +240,7 @@ pub fn dielectric_gate_count() -> usize {
 }
 
 fn run_gate(index: usize) {
-    let cases = dielectric_cases();
+    let cases = all_dielectric_cases();
     let (s, short, e, siblings) = gates().swap_remove(index);
     let case = &cases[s];
     let label = format!("{} / {short}", case.label());
@@ -204,7 +276,8 @@ fn run_gate(index: usize) {
     assert_eq!(good.verdict, Verdict::Pass, "{label}: {good}");
     let est = good.estimate.as_ref().unwrap();
     let mut line = format!(
-        "GATE | dielectric sphere | {} | {short} | PASS p = {:.3e} (N = {}, mean {:.5} vs {:.5}, power {:.3})",
+        "GATE | {} | {} | {short} | PASS p = {:.3e} (N = {}, mean {:.5} vs {:.5}, power {:.3})",
+        case.scene_name.split(" (").next().unwrap_or_default(),
         case.sensor.name(),
         good.p_value,
         config.plan.samples,
@@ -271,6 +344,19 @@ fn dielectric_wall_irradiance_particle_connect() {
 #[test]
 fn dielectric_inner_irradiance_particle_connect_and_eta_fresnel_siblings() {
     run_gate(7);
+}
+
+#[test]
+fn dielectric_box_inside_radiance_path_bsdf_and_tir_sibling() {
+    run_gate(8);
+}
+#[test]
+fn dielectric_box_inside_radiance_path_mis_power_and_tir_sibling() {
+    run_gate(9);
+}
+#[test]
+fn dielectric_box_wall_irradiance_particle_connect() {
+    run_gate(10);
 }
 
 #[test]

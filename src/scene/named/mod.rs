@@ -2,6 +2,7 @@
 //! measurements it knows in closed form through [`AnalyticScene`].
 
 mod beam;
+mod dielectric_box;
 mod dielectric_sphere;
 mod disk_light;
 mod furnace;
@@ -12,6 +13,7 @@ mod rect_light;
 mod zoned_sphere;
 
 pub use beam::PlaneUnderBeam;
+pub use dielectric_box::{dielectric_box_in_furnace, DielectricBoxInFurnace};
 pub use dielectric_sphere::{dielectric_sphere_in_furnace, DielectricSphereInFurnace, BALL, WALL};
 pub use disk_light::{disk_configuration_factor, PlaneUnderDisk};
 pub use furnace::{furnace_box, furnace_sphere, Furnace};
@@ -45,6 +47,8 @@ pub trait AnalyticScene: Send + Sync {
     }
 }
 
+#[cfg(test)]
+mod dielectric_box_tests;
 #[cfg(test)]
 mod dielectric_sphere_tests;
 #[cfg(test)]
