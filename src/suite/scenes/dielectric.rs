@@ -1,8 +1,10 @@
-//! `dielectric_sphere_in_furnace`: a smooth dielectric ball inside the furnace sphere
-//! (issue 15; closed forms in [`crate::scene::named::DielectricSphereInFurnace`]).
+//! `dielectric_sphere_in_furnace` and `dielectric_box_in_furnace`: a smooth dielectric
+//! ball or box inside the furnace sphere (issue 15; closed forms in
+//! [`crate::scene::named::DielectricSphereInFurnace`] and
+//! [`crate::scene::named::DielectricBoxInFurnace`]).
 
 use super::{BuiltScene, SceneRecipe};
-use crate::scene::named::dielectric_sphere_in_furnace;
+use crate::scene::named::{dielectric_box_in_furnace, dielectric_sphere_in_furnace};
 use crate::scene::SceneError;
 use crate::suite::error::{check, FieldError};
 use crate::suite::locate::JsonPath;
@@ -109,5 +111,200 @@ impl SceneRecipe for DielectricSphereSpec {
                 region: RegionSpec::Whole,
             }),
         ]
+    }
+}
+
+/// `dielectric_box_in_furnace`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(default, deny_unknown_fields)]
+pub struct DielectricBoxSpec {
+    /// The furnace's radius, in (0, ∞).
+    pub radius: f64,
+    /// Emitted radiance of the wall, in [0, ∞).
+    pub le: f64,
+    /// Lambertian albedo of the wall, in [0, 1).
+    pub albedo: f64,
+    /// The box's lowest corner (its faces are primitives 1–6).
+    pub min: [f64; 3],
+    /// The box's highest corner; every corner strictly inside the furnace.
+    pub max: [f64; 3],
+    /// Refractive index of the box relative to the air around it, in [0.01, 100].
+    pub index: f64,
+}
+
+impl Default for DielectricBoxSpec {
+    fn default() -> Self {
+        Self {
+            radius: 1.0,
+            le: 1.0,
+            albedo: 0.5,
+            min: [-0.3, -0.25, -0.35],
+            max: [0.35, 0.3, 0.25],
+            index: 1.5,
+        }
+    }
+}
+
+impl SceneRecipe for DielectricBoxSpec {
+    fn closed_form(&self) -> &'static str {
+        "L = Le/(1 − ρ) in the air, n² Le/(1 − ρ) in the glass (0 where every |d_i| < √(1 − 1/n²): trapped by total internal reflection); E = π Le/(1 − ρ) on the wall"
+    }
+    fn check(&self, at: &JsonPath) -> Result<(), FieldError> {
+        check::positive(at, "radius", self.radius)?;
+        check::non_negative(at, "le", self.le)?;
+        check::albedo_below_one(at, "albedo", self.albedo)?;
+        check::point(at, "min", self.min)?;
+        check::point(at, "max", self.max)?;
+        check::within(
+            at,
+            "index",
+            self.index,
+            |n| (1e-2..=100.0).contains(&n),
+            "[0.01, 100]",
+        )?;
+        let (lo, hi) = (DVec3::from(self.min), DVec3::from(self.max));
+        if !hi.cmpgt(lo).all() {
+            return Err(FieldError::new(
+                at.key("max"),
+                format!("{hi} must exceed min = {lo} in every coordinate"),
+            ));
+        }
+        let far = lo.abs().max(hi.abs()).length();
+        if far >= self.radius * (1.0 - 1e-6) {
+            return Err(FieldError::new(
+                at.key("max"),
+                format!(
+                    "the box's corners reach {far} from the centre: it must lie strictly inside the furnace (radius = {})",
+                    self.radius
+                ),
+            ));
+        }
+        Ok(())
+    }
+    fn build(&self) -> Result<BuiltScene, SceneError> {
+        Ok(BuiltScene::analytic(dielectric_box_in_furnace(
+            self.radius,
+            self.le,
+            self.albedo,
+            DVec3::from(self.min),
+            DVec3::from(self.max),
+            self.index,
+        )?))
+    }
+    /// A meter in the glass at the box's centre along `(0.8, 0.55, 0.24)` for `n < 1.6`
+    /// (it leaves by an `x` face, `0.8 > √(1 − 1/n²)`, and reflects totally off the
+    /// others), along `(1, 0.05, 0.03)` above (never trapped); and the wall's irradiance
+    /// meter.
+    fn example_sensors(&self) -> Vec<SensorSpec> {
+        let c = 0.5 * (DVec3::from(self.min) + DVec3::from(self.max));
+        vec![
+            SensorSpec::RadianceMeterSpec(RadianceMeterSpec {
+                position: c.to_array(),
+                direction: if self.index < 1.6 {
+                    [0.8, 0.55, 0.24]
+                } else {
+                    [1.0, 0.05, 0.03]
+                },
+                on_primitive: None,
+            }),
+            SensorSpec::IrradianceMeterSpec(IrradianceMeterSpec {
+                primitive: 0,
+                region: RegionSpec::Whole,
+            }),
+        ]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn field_of(e: FieldError) -> String {
+        e.field.to_string()
+    }
+
+    #[test]
+    fn parameters_are_checked_naming_the_field() {
+        let at = JsonPath::root();
+        let good = DielectricSphereSpec::default();
+        assert!(good.check(&at).is_ok());
+        assert!(good.build().is_ok());
+        for (spec, field) in [
+            (
+                DielectricSphereSpec {
+                    index: 0.0,
+                    ..good.clone()
+                },
+                "index",
+            ),
+            (
+                DielectricSphereSpec {
+                    index: f64::NAN,
+                    ..good.clone()
+                },
+                "index",
+            ),
+            (
+                DielectricSphereSpec {
+                    ball_radius: -1.0,
+                    ..good.clone()
+                },
+                "ball_radius",
+            ),
+            (
+                DielectricSphereSpec {
+                    ball_radius: 0.95,
+                    ..good.clone()
+                },
+                "ball_radius",
+            ),
+            (
+                DielectricSphereSpec {
+                    albedo: 1.0,
+                    ..good.clone()
+                },
+                "albedo",
+            ),
+        ] {
+            let e = spec.check(&at).unwrap_err();
+            assert!(
+                field_of(e.clone()).contains(field),
+                "{field}: {}",
+                e.message
+            );
+        }
+        let good = DielectricBoxSpec::default();
+        assert!(good.check(&at).is_ok());
+        assert!(good.build().is_ok());
+        for (spec, field) in [
+            (
+                DielectricBoxSpec {
+                    index: -1.5,
+                    ..good.clone()
+                },
+                "index",
+            ),
+            (
+                DielectricBoxSpec {
+                    max: [0.9, 0.3, 0.25],
+                    ..good.clone()
+                },
+                "max",
+            ),
+            (
+                DielectricBoxSpec {
+                    max: [-0.4, 0.3, 0.25],
+                    ..good.clone()
+                },
+                "max",
+            ),
+        ] {
+            let e = spec.check(&at).unwrap_err();
+            assert!(
+                field_of(e.clone()).contains(field),
+                "{field}: {}",
+                e.message
+            );
+        }
     }
 }

@@ -6,7 +6,7 @@ mod enclosures;
 mod planes;
 mod primitives;
 
-pub use dielectric::DielectricSphereSpec;
+pub use dielectric::{DielectricBoxSpec, DielectricSphereSpec};
 pub use enclosures::{
     FurnaceBoxSpec, FurnaceSphereSpec, PartlyEmittingSphereSpec, SplitSphereSpec, ZoneSpec,
 };
@@ -69,6 +69,8 @@ registry! {
         "plane_under_beam" => PlaneUnderBeam(PlaneUnderBeamSpec),
         /// A smooth dielectric ball (index `index`) inside the furnace sphere.
         "dielectric_sphere_in_furnace" => DielectricSphereInFurnace(DielectricSphereSpec),
+        /// A smooth dielectric axis-aligned box (index `index`) inside the furnace sphere.
+        "dielectric_box_in_furnace" => DielectricBoxInFurnace(DielectricBoxSpec),
         /// A scene from a list of primitives, materials and emitters: no closed form, so the
         /// case gives its expected values.
         "primitives" => Primitives(CustomScene),
