@@ -29,8 +29,10 @@ pub trait DirectionSampler: Send + Sync + Debug {
 }
 
 /// Uniform in projected solid angle on the side of the fixed direction (`p⊥ = 1/π`):
-/// the lecture's version 0.1, weight `π f_s`. Every BSDF here reflects only, so one
-/// hemisphere is the whole support.
+/// the lecture's version 0.1, weight `π f_s`. One hemisphere is the whole support of
+/// every non-delta BSDF here (they reflect only); it never draws a delta BSDF's
+/// directions ([`DirectionSampler::samples_deltas`] is false), so the tracers using it
+/// do not apply to scenes with one.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct UniformProjected;
 

@@ -2,7 +2,9 @@
 //! sample from each of two strategies): the weight of a sample drawn by the strategy of
 //! density `p_this` when the other would have drawn it with density `p_other`, both in
 //! the same measure. The weights of the two strategies sum to 1 wherever either is > 0.
-//! A closed set, dispatched by tag (as pbrt-v4's tagged pointers are).
+//! A closed set, dispatched by tag (as pbrt-v4's tagged pointers are). After a delta
+//! BSDF vertex no heuristic is consulted: there the BSDF strategy is the only one
+//! (see [`super::walk`]).
 
 /// Which heuristic weighs the two strategies.
 #[derive(Clone, Copy, Debug, PartialEq)]

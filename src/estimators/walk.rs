@@ -1,6 +1,13 @@
 //! What path and particle tracers share: how directions are drawn, whether and how the
 //! next event (a light for paths, the sensor for particles) is sampled, Russian
 //! roulette, the depth limit, depth-resolved output and skips.
+//!
+//! Delta BSDFs ([`crate::scene::bsdf::Bsdf::is_delta`], the smooth dielectric): both
+//! tracers skip the next event at a delta vertex (its `f_s` has no value at a light's or
+//! the sensor's direction), and what the drawn direction finds after one is weighted 1
+//! (MIS gives it to BSDF sampling alone: the other strategy has density 0 there); the
+//! sample's weight is its `value/pdf`, the masses of the drawn lobe (Veach 1997, §5.2 and
+//! §9.2). A direction sampler that cannot draw deltas makes its tracer not applicable.
 
 use super::directions::{BsdfSampling, DirectionSampler, UniformProjected};
 use super::estimate::Diagnostic;

@@ -114,6 +114,9 @@ fn closed_forms_by_side_and_chord() {
     let ball = s.scene().primitive(BALL);
     assert!(ball.bsdf.is_delta());
     let _: &SurfacePoint = &top;
+    // Sibling: the plain furnace has no delta BSDF.
+    let f = furnace_sphere(1.0, 1.0, 0.5).unwrap();
+    assert!(!f.scene().features().delta_bsdfs);
 }
 
 #[test]

@@ -2,7 +2,9 @@
 //! case on it gives its expected values (with their source).
 
 use super::{BuiltScene, SceneRecipe};
-use crate::scene::bsdf::{Black, Bsdf, Lambertian, OutgoingLobe, ShadingNormalLambertian};
+use crate::scene::bsdf::{
+    Black, Bsdf, Lambertian, OutgoingLobe, ShadingNormalLambertian, SmoothDielectric,
+};
 use crate::scene::emitter::{CollimatedBeam, DiffuseEmission, Emission, PointLight};
 use crate::scene::shape::{Disk, Orientation, Parallelogram, Shape, Sphere, Triangle};
 use crate::scene::{Primitive, SceneBuilder, SceneError};
@@ -102,6 +104,11 @@ pub enum MaterialSpec {
     ShadingNormal {
         albedo: f64,
         tilt_degrees: f64,
+    },
+    /// A smooth dielectric interface (a delta BSDF: specular reflection and refraction)
+    /// of relative index `eta` = index behind the normal / index in front, in [0.01, 100].
+    Dielectric {
+        eta: f64,
     },
 }
 
@@ -210,6 +217,13 @@ impl MaterialSpec {
                     "[0, 90)",
                 )
             }
+            MaterialSpec::Dielectric { eta } => check::within(
+                &at.key("dielectric"),
+                "eta",
+                *eta,
+                |v| (1e-2..=100.0).contains(&v),
+                "[0.01, 100]",
+            ),
         }
     }
 
@@ -227,6 +241,7 @@ impl MaterialSpec {
                 *albedo,
                 tilt_degrees.to_radians(),
             )?),
+            MaterialSpec::Dielectric { eta } => Arc::new(SmoothDielectric::new(*eta)?),
         })
     }
 }
