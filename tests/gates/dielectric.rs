@@ -23,7 +23,9 @@
 //! reflection happens in a ball only on chords trapped forever, which no walk from the
 //! wall reaches: `TirAsAbsorption` is gated on the glass box
 //! (`dielectric_box_in_furnace`, [`box_cases`]), where rays that reach the wall do
-//! reflect totally.
+//! reflect totally. And a wrong Fresnel is also shown to path tracing on the glass disk
+//! between two black emitting hemispheres (`dielectric_disk_in_split_sphere`,
+//! [`disk_cases`]), whose radiance is `F` itself (not only `R + T = 1`).
 //!
 //! Path tracers are not run on the ball's inner meter: its rays along trapped chords
 //! (incidence beyond the critical angle) reflect with weight 1 forever, and roulette with
@@ -41,7 +43,8 @@ use furnace::gate::{
 };
 use furnace::runner::Plan;
 use furnace::scene::named::{
-    dielectric_box_in_furnace, dielectric_sphere_in_furnace, AnalyticScene, BALL, WALL,
+    dielectric_box_in_furnace, dielectric_disk_in_split_sphere, dielectric_sphere_in_furnace,
+    AnalyticScene, BALL, WALL,
 };
 use furnace::sensors::{IrradianceMeter, RadianceMeter, Sensor};
 use glam::DVec3;
@@ -136,9 +139,49 @@ pub fn box_cases() -> [Case; 2] {
     })
 }
 
-/// The sphere's four cases, then the box's two.
+const DISK_NAME: &str = "dielectric disk in split sphere (R 1, Le₊ 1, Le₋ 3; n 1.5, r 0.95)";
+
+/// The glass disk between two black emitting hemispheres (`dielectric_disk_in_split_sphere`):
+/// a radiance meter in the air looking down onto the disk, and one in the glass looking up
+/// at 40° from the normal (inside the critical angle 41.8°), where the glass side's
+/// Fresnel reflectance `F = 0.245` differs from the air side's `0.050` at the same angle:
+/// `F Le₋ + n² (1 − F) Le₊ = 2.434` against 2.29 with the wrong side's (−6%).
+pub fn disk_cases() -> [Case; 2] {
+    let s = dielectric_disk_in_split_sphere(1.0, 1.0, 3.0, 0.95, 1.5).unwrap();
+    let scene = s.scene().clone();
+    let t = 40f64.to_radians();
+    let sensors: [Arc<dyn Sensor>; 2] = [
+        Arc::new(
+            RadianceMeter::new(DVec3::new(0.1, 0.0, 0.3), DVec3::new(0.3, 0.1, -1.0)).unwrap(),
+        ),
+        Arc::new(
+            RadianceMeter::new(
+                DVec3::new(-0.2, 0.05, -0.3),
+                DVec3::new(t.sin(), 0.0, t.cos()),
+            )
+            .unwrap(),
+        ),
+    ];
+    sensors.map(|sensor| {
+        let e = sensor.closed_form(&s).unwrap();
+        Case {
+            scene_name: DISK_NAME,
+            scene: scene.clone(),
+            sensor,
+            expected: e,
+            bounces: Vec::new(),
+            planted_sensor: None,
+        }
+    })
+}
+
+/// The sphere's four cases, the box's two, the disk's two.
 fn all_dielectric_cases() -> Vec<Case> {
-    dielectric_cases().into_iter().chain(box_cases()).collect()
+    dielectric_cases()
+        .into_iter()
+        .chain(box_cases())
+        .chain(disk_cases())
+        .collect()
 }
 
 type Gate = (
@@ -229,6 +272,18 @@ fn gates() -> Vec<Gate> {
             "LT connect",
             b(ParticleTracer::connect()),
             vec![b(EmissionCountedTwice::on(ParticleTracer::connect()))],
+        ),
+        (
+            6,
+            "PT bsdf",
+            b(PathTracer::bsdf()),
+            vec![b(PdfOffByFactor::on(PathTracer::bsdf()))],
+        ),
+        (
+            7,
+            "PT bsdf",
+            b(PathTracer::bsdf()),
+            vec![b(FresnelCosineWrongSide::on(PathTracer::bsdf()))],
         ),
     ]
 }
@@ -357,6 +412,15 @@ fn dielectric_box_inside_radiance_path_mis_power_and_tir_sibling() {
 #[test]
 fn dielectric_box_wall_irradiance_particle_connect() {
     run_gate(10);
+}
+
+#[test]
+fn dielectric_disk_air_radiance_path_bsdf() {
+    run_gate(11);
+}
+#[test]
+fn dielectric_disk_glass_radiance_path_bsdf_and_fresnel_sibling() {
+    run_gate(12);
 }
 
 #[test]

@@ -3,6 +3,7 @@
 
 mod beam;
 mod dielectric_box;
+mod dielectric_disk;
 mod dielectric_sphere;
 mod disk_light;
 mod furnace;
@@ -14,6 +15,7 @@ mod zoned_sphere;
 
 pub use beam::PlaneUnderBeam;
 pub use dielectric_box::{dielectric_box_in_furnace, DielectricBoxInFurnace};
+pub use dielectric_disk::{dielectric_disk_in_split_sphere, DielectricDiskInSplitSphere};
 pub use dielectric_sphere::{dielectric_sphere_in_furnace, DielectricSphereInFurnace, BALL, WALL};
 pub use disk_light::{disk_configuration_factor, PlaneUnderDisk};
 pub use furnace::{furnace_box, furnace_sphere, Furnace};
@@ -49,6 +51,8 @@ pub trait AnalyticScene: Send + Sync {
 
 #[cfg(test)]
 mod dielectric_box_tests;
+#[cfg(test)]
+mod dielectric_disk_tests;
 #[cfg(test)]
 mod dielectric_sphere_tests;
 #[cfg(test)]

@@ -4,7 +4,9 @@
 //! [`crate::scene::named::DielectricBoxInFurnace`]).
 
 use super::{BuiltScene, SceneRecipe};
-use crate::scene::named::{dielectric_box_in_furnace, dielectric_sphere_in_furnace};
+use crate::scene::named::{
+    dielectric_box_in_furnace, dielectric_disk_in_split_sphere, dielectric_sphere_in_furnace,
+};
 use crate::scene::SceneError;
 use crate::suite::error::{check, FieldError};
 use crate::suite::locate::JsonPath;
@@ -215,6 +217,86 @@ impl SceneRecipe for DielectricBoxSpec {
     }
 }
 
+/// `dielectric_disk_in_split_sphere`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(default, deny_unknown_fields)]
+pub struct DielectricDiskSpec {
+    /// The sphere's radius, in (0, ∞).
+    pub radius: f64,
+    /// Emitted radiance of the upper (air) hemisphere, primitive 0, in [0, ∞); black.
+    pub le_top: f64,
+    /// Emitted radiance of the lower (glass) hemisphere, primitive 1, in [0, ∞); black.
+    pub le_bottom: f64,
+    /// Radius of the dielectric disk (primitive 2) in the plane z = 0, in (0, radius).
+    pub disk_radius: f64,
+    /// Refractive index of the glass below the disk relative to the air above, in [0.01, 100].
+    pub index: f64,
+}
+
+impl Default for DielectricDiskSpec {
+    fn default() -> Self {
+        Self {
+            radius: 1.0,
+            le_top: 1.0,
+            le_bottom: 3.0,
+            disk_radius: 0.95,
+            index: 1.5,
+        }
+    }
+}
+
+impl SceneRecipe for DielectricDiskSpec {
+    fn closed_form(&self) -> &'static str {
+        "a cap's Le on the walls; off the disk into the air F Le₊ + (1 − F) Le₋/n², into the glass F Le₋ + n² (1 − F) Le₊ (Le₋ beyond the critical angle)"
+    }
+    fn check(&self, at: &JsonPath) -> Result<(), FieldError> {
+        check::positive(at, "radius", self.radius)?;
+        check::non_negative(at, "le_top", self.le_top)?;
+        check::non_negative(at, "le_bottom", self.le_bottom)?;
+        check::within(
+            at,
+            "disk_radius",
+            self.disk_radius,
+            |r| r > 0.0 && r < self.radius * (1.0 - 1e-6),
+            "(0, radius)",
+        )?;
+        check::within(
+            at,
+            "index",
+            self.index,
+            |n| (1e-2..=100.0).contains(&n),
+            "[0.01, 100]",
+        )
+    }
+    fn build(&self) -> Result<BuiltScene, SceneError> {
+        Ok(BuiltScene::analytic(dielectric_disk_in_split_sphere(
+            self.radius,
+            self.le_top,
+            self.le_bottom,
+            self.disk_radius,
+            self.index,
+        )?))
+    }
+    /// A meter in the air looking down onto the disk and one in the glass looking up at
+    /// 40° from the normal.
+    fn example_sensors(&self) -> Vec<SensorSpec> {
+        let (r, d) = (self.radius, self.disk_radius);
+        let t = 40f64.to_radians();
+        vec![
+            SensorSpec::RadianceMeterSpec(RadianceMeterSpec {
+                position: [0.1 * d, 0.0, 0.3 * r],
+                direction: [0.3, 0.1, -1.0],
+                on_primitive: None,
+            }),
+            SensorSpec::RadianceMeterSpec(RadianceMeterSpec {
+                position: [-0.2 * d, 0.05 * d, -0.2 * d / t.tan()],
+                direction: [t.sin(), 0.0, t.cos()],
+                on_primitive: None,
+            }),
+        ]
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -264,6 +346,39 @@ mod tests {
                     ..good.clone()
                 },
                 "albedo",
+            ),
+        ] {
+            let e = spec.check(&at).unwrap_err();
+            assert!(
+                field_of(e.clone()).contains(field),
+                "{field}: {}",
+                e.message
+            );
+        }
+        let good = DielectricDiskSpec::default();
+        assert!(good.check(&at).is_ok());
+        assert!(good.build().is_ok());
+        for (spec, field) in [
+            (
+                DielectricDiskSpec {
+                    disk_radius: 1.0,
+                    ..good.clone()
+                },
+                "disk_radius",
+            ),
+            (
+                DielectricDiskSpec {
+                    index: 0.0,
+                    ..good.clone()
+                },
+                "index",
+            ),
+            (
+                DielectricDiskSpec {
+                    le_top: -1.0,
+                    ..good.clone()
+                },
+                "le_top",
             ),
         ] {
             let e = spec.check(&at).unwrap_err();

@@ -6,7 +6,7 @@ mod enclosures;
 mod planes;
 mod primitives;
 
-pub use dielectric::{DielectricBoxSpec, DielectricSphereSpec};
+pub use dielectric::{DielectricBoxSpec, DielectricDiskSpec, DielectricSphereSpec};
 pub use enclosures::{
     FurnaceBoxSpec, FurnaceSphereSpec, PartlyEmittingSphereSpec, SplitSphereSpec, ZoneSpec,
 };
@@ -71,6 +71,8 @@ registry! {
         "dielectric_sphere_in_furnace" => DielectricSphereInFurnace(DielectricSphereSpec),
         /// A smooth dielectric axis-aligned box (index `index`) inside the furnace sphere.
         "dielectric_box_in_furnace" => DielectricBoxInFurnace(DielectricBoxSpec),
+        /// A smooth dielectric disk between two black emitting hemispheres (glass below).
+        "dielectric_disk_in_split_sphere" => DielectricDiskInSplitSphere(DielectricDiskSpec),
         /// A scene from a list of primitives, materials and emitters: no closed form, so the
         /// case gives its expected values.
         "primitives" => Primitives(CustomScene),
