@@ -21,11 +21,18 @@ pub trait DirectionSampler: Send + Sync + Debug {
     /// `p⊥` of [`DirectionSampler::sample`] at `sampled`.
     fn pdf(&self, bsdf: &dyn Bsdf, given: DVec3, sampled: DVec3, mode: Transport) -> f64;
     fn name(&self) -> String;
+    /// Whether it draws the directions of delta BSDFs ([`Bsdf::is_delta`]); one that
+    /// does not returns nothing but zero-valued directions there.
+    fn samples_deltas(&self) -> bool {
+        false
+    }
 }
 
 /// Uniform in projected solid angle on the side of the fixed direction (`p⊥ = 1/π`):
-/// the lecture's version 0.1, weight `π f_s`. Every BSDF here reflects only, so one
-/// hemisphere is the whole support.
+/// the lecture's version 0.1, weight `π f_s`. One hemisphere is the whole support of
+/// every non-delta BSDF here (they reflect only); it never draws a delta BSDF's
+/// directions ([`DirectionSampler::samples_deltas`] is false), so the tracers using it
+/// do not apply to scenes with one.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct UniformProjected;
 
@@ -71,6 +78,9 @@ impl DirectionSampler for BsdfSampling {
     }
     fn name(&self) -> String {
         "BSDF sampling".into()
+    }
+    fn samples_deltas(&self) -> bool {
+        true
     }
 }
 
