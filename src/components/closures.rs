@@ -71,6 +71,7 @@ where
             direction,
             value: self.eval_pair(given, direction, mode),
             pdf,
+            delta: false,
         })
     }
     fn pdf(&self, given: DVec3, sampled: DVec3, mode: Transport) -> f64 {

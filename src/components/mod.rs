@@ -46,7 +46,7 @@
 //!         let z = (1.0 - u.x).max(0.0).sqrt().copysign(given.z);
 //!         let w = DVec3::new(r * phi.cos(), r * phi.sin(), z);
 //!         let pdf = self.pdf(given, w, mode);
-//!         (pdf > 0.0).then(|| BsdfSample { direction: w, value: self.eval_pair(given, w, mode), pdf })
+//!         (pdf > 0.0).then(|| BsdfSample { direction: w, value: self.eval_pair(given, w, mode), pdf, delta: false })
 //!     }
 //!     fn pdf(&self, given: DVec3, w: DVec3, _mode: Transport) -> f64 {
 //!         if given.z * w.z > 0.0 { self.pdf } else { 0.0 }

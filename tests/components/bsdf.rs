@@ -70,6 +70,7 @@ impl Bsdf for BumpedDiffuse {
             direction: w,
             value: self.eval_pair(given, w, mode),
             pdf,
+            delta: false,
         })
     }
     fn pdf(&self, given: DVec3, sampled: DVec3, _mode: Transport) -> f64 {
