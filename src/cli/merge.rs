@@ -1,6 +1,6 @@
 //! `furnace merge`: the shards of one run into its report.
 
-use super::{bad_input, finish, Inconclusive};
+use super::{bad_input, claim, finish, Inconclusive};
 use crate::report::Report;
 use crate::suite::{merge_shards, ShardFile};
 use std::path::{Path, PathBuf};
@@ -27,5 +27,9 @@ pub fn merge(parts: Vec<PathBuf>, out: Option<PathBuf>, inconclusive: Inconclusi
         Err(e) => return bad_input(e),
     };
     let dir = out.unwrap_or_else(|| PathBuf::from("reports").join(&suite.suite.name));
-    finish(&Report::new(&suite, &run), &dir, inconclusive)
+    let folder = match claim(&dir, true) {
+        Ok(f) => f,
+        Err(code) => return code,
+    };
+    finish(&Report::new(&suite, &run), &folder, inconclusive)
 }

@@ -165,7 +165,7 @@ pub fn main() -> ExitCode {
             inconclusive,
         } => merge::merge(parts, out, inconclusive),
         Command::List => {
-            print!("{}", list::list());
+            print_out(&list::list());
             ExitCode::SUCCESS
         }
         Command::Check {
@@ -186,7 +186,7 @@ pub fn main() -> ExitCode {
             inconclusive,
         ),
         Command::Schema => {
-            print!("{}", crate::suite::schema_text());
+            print_out(&crate::suite::schema_text());
             ExitCode::SUCCESS
         }
     }
@@ -194,36 +194,60 @@ pub fn main() -> ExitCode {
 
 /// Exit status 2 with a message.
 pub(crate) fn bad_input(message: impl std::fmt::Display) -> ExitCode {
-    eprintln!("furnace: {message}");
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr(), "furnace: {message}");
     ExitCode::from(2)
 }
 
-/// Writes `report` into `dir`, prints its summary, and returns the run's exit status.
-pub(crate) fn finish(
-    report: &crate::report::Report,
-    dir: &std::path::Path,
-    inconclusive: Inconclusive,
-) -> ExitCode {
-    print!("{}", report.summary());
-    match report.write(dir) {
-        Ok(files) => {
-            let plots = files
-                .iter()
-                .filter(|f| f.extension().is_some_and(|e| e == "svg"))
-                .count();
-            println!(
-                "report: {} and report.md, {plots} plots",
-                dir.join("report.json").display()
-            );
-        }
-        Err(e) => {
-            eprintln!(
-                "furnace: cannot write the report into {}: {e}",
-                dir.display()
-            );
-            return ExitCode::from(2);
+/// Prints `text` to stdout. A closed stdout (`| head`, `| true`) ends printing quietly;
+/// another error (`> /dev/full`) is said once on stderr. Never panics, and the exit
+/// status is the command's, not the printing's.
+pub(crate) fn print_out(text: &str) {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    if let Err(e) = out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        if e.kind() != std::io::ErrorKind::BrokenPipe {
+            let _ = writeln!(std::io::stderr(), "furnace: cannot print to stdout: {e}");
         }
     }
+}
+
+/// Claims `dir` for a report (or with `report` false, for single files), or the message
+/// and exit status 2: done before any sampling.
+pub(crate) fn claim(
+    dir: &std::path::Path,
+    report: bool,
+) -> Result<crate::report::OutputFolder, ExitCode> {
+    crate::report::OutputFolder::claim(dir, report).map_err(bad_input)
+}
+
+/// Writes `report` into the claimed folder, then prints its summary (so that a closed
+/// stdout loses no report), and returns the run's exit status.
+pub(crate) fn finish(
+    report: &crate::report::Report,
+    folder: &crate::report::OutputFolder,
+    inconclusive: Inconclusive,
+) -> ExitCode {
+    let dir = folder.path();
+    let files = match report.write(folder) {
+        Ok(files) => files,
+        Err(e) => {
+            print_out(&report.summary());
+            return bad_input(format!(
+                "cannot write the report into {}: {e} (nothing there was changed)",
+                dir.display()
+            ));
+        }
+    };
+    let plots = files
+        .iter()
+        .filter(|f| f.extension().is_some_and(|e| e == "svg"))
+        .count();
+    print_out(&format!(
+        "{}report: {} and report.md, {plots} plots\n",
+        report.summary(),
+        dir.join("report.json").display()
+    ));
     if report.tally.fail == 0 && report.partial {
         return ExitCode::from(130);
     }

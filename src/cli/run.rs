@@ -1,8 +1,8 @@
 //! `furnace run`: a whole suite, or one shard of it.
 
 use super::progress::Bar;
-use super::{bad_input, finish, Inconclusive, ShardArg};
-use crate::report::{write_atomically, Report};
+use super::{bad_input, claim, finish, print_out, Inconclusive, ShardArg};
+use crate::report::Report;
 use crate::runner::Shard;
 use crate::suite::{planned_samples, run_shard, run_suite, ResolvedSuite, RunOptions};
 use std::path::PathBuf;
@@ -19,16 +19,27 @@ pub struct RunArgs {
     pub inconclusive: Inconclusive,
 }
 
-/// The flag Ctrl-C sets: sampling stops between batches and what finished is reported.
-/// A second Ctrl-C exits at once (every file is written atomically, so none is torn).
-fn stop_flag() -> Arc<AtomicBool> {
+/// The flag Ctrl-C (SIGINT), SIGTERM and SIGHUP set: sampling stops between batches and
+/// what finished is reported. A second signal exits at once, unless the report is being
+/// moved into place (then the move finishes first, so no temporary is left behind).
+pub(crate) fn stop_flag() -> Arc<AtomicBool> {
     let stop = Arc::new(AtomicBool::new(false));
     let flag = stop.clone();
     let _ = ctrlc::set_handler(move || {
+        use std::io::Write;
         if flag.swap(true, Ordering::SeqCst) {
+            if crate::report::committing() {
+                let _ = writeln!(
+                    std::io::stderr(),
+                    "\nfurnace: the report is being moved into place; quitting when it is"
+                );
+                while crate::report::committing() {
+                    std::thread::sleep(std::time::Duration::from_millis(10));
+                }
+            }
             std::process::exit(130);
         }
-        eprintln!("\nfurnace: interrupted; finishing the current batches and writing a partial report (Ctrl-C again to quit now)");
+        let _ = writeln!(std::io::stderr(), "\nfurnace: interrupted; finishing the current batches and writing a partial report (Ctrl-C again to quit now)");
     });
     stop
 }
@@ -46,9 +57,19 @@ pub fn run(args: RunArgs) -> ExitCode {
         Err(e) => return bad_input(format!("--threads: {e}")),
     };
     let seed = args.seed.unwrap_or(suite.suite.seed);
+    let base = PathBuf::from("reports").join(&suite.suite.name);
+    let dir = match (&args.out, args.shard) {
+        (Some(out), _) => out.clone(),
+        (None, None) => base.clone(),
+        (None, Some(ShardArg { index, count })) => base.join(format!("shard-{index}-of-{count}")),
+    };
+    // Every problem with the output folder is found before any sampling.
+    let folder = match claim(&dir, args.shard.is_none()) {
+        Ok(f) => f,
+        Err(code) => return code,
+    };
     let stop = stop_flag();
     let options = RunOptions { seed, stop: &stop };
-    let base = PathBuf::from("reports").join(&suite.suite.name);
     match args.shard {
         None => {
             let bar = Bar::new(planned_samples(&suite, seed, None));
@@ -58,11 +79,7 @@ pub fn run(args: RunArgs) -> ExitCode {
                 Ok(r) => r,
                 Err(e) => return bad_input(e),
             };
-            finish(
-                &Report::new(&suite, &run),
-                &args.out.unwrap_or(base),
-                args.inconclusive,
-            )
+            finish(&Report::new(&suite, &run), &folder, args.inconclusive)
         }
         Some(ShardArg { index, count }) => {
             let shard = Shard { index, count };
@@ -73,39 +90,56 @@ pub fn run(args: RunArgs) -> ExitCode {
                 Ok(f) => f,
                 Err(e) => return bad_input(e),
             };
-            let dir = args
-                .out
-                .unwrap_or_else(|| base.join(format!("shard-{index}-of-{count}")));
-            let path = dir.join("shard.json");
             let json = match serde_json::to_vec(&file) {
                 Ok(j) => j,
                 Err(e) => return bad_input(e),
             };
-            if let Err(e) = write_atomically(&path, &json) {
-                eprintln!("furnace: cannot write {}: {e}", path.display());
-                return ExitCode::from(2);
-            }
+            let path = match folder.write_file("shard.json", &json) {
+                Ok(p) => p,
+                Err(e) => {
+                    return bad_input(format!(
+                        "cannot write {}: {e}",
+                        dir.join("shard.json").display()
+                    ))
+                }
+            };
             let batches: usize = file
                 .jobs
                 .iter()
                 .flat_map(|j| j.replicas.iter())
                 .map(|r| r.len())
                 .sum();
-            println!(
-                "shard {index} of {count}: {} jobs, {batches} batches in {:.1} s → {}",
+            print_out(&format!(
+                "shard {index} of {count}: {} jobs, {batches} batches in {:.1} s → {}\n",
                 file.jobs.len(),
                 file.seconds,
                 path.display()
-            );
+            ));
             if file.partial {
-                println!("interrupted: this shard is partial and cannot be merged; run it again");
+                print_out(
+                    "interrupted: this shard is partial and cannot be merged; run it again\n",
+                );
                 return ExitCode::from(130);
             }
-            println!(
-                "merge all {count} with: furnace merge {}/shard-*-of-{count}",
-                base.display()
-            );
+            print_out(&merge_hint(args.out.as_deref(), &base, count));
             ExitCode::SUCCESS
         }
+    }
+}
+
+/// How to merge the shards once all have run: the default folders by their pattern; with
+/// `--out`, this shard's folder beside the others'.
+fn merge_hint(out: Option<&std::path::Path>, base: &std::path::Path, count: u64) -> String {
+    match out {
+        None => format!(
+            "merge all {count} with: furnace merge {}/shard-*-of-{count} --out {}\n",
+            base.display(),
+            base.display()
+        ),
+        Some(out) => format!(
+            "merge all {count} with: furnace merge {} <the other {} shard outputs> --out <report folder>\n",
+            out.display(),
+            count - 1
+        ),
     }
 }

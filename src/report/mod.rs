@@ -1,13 +1,17 @@
 //! Reports: what a suite run concluded, as JSON (`report.json`), Markdown (`report.md`)
-//! and SVG plots, each written atomically (a temporary file, then a rename) so that no
-//! reader ever sees half a file. Formatting only: every number comes from
+//! and SVG plots, written as one transaction (a fresh folder moved into place) so that
+//! no reader ever sees half a report or a mix of two. Formatting only: every number comes from
 //! [`crate::suite`].
 
+mod folder;
+#[cfg(test)]
+mod folder_tests;
 mod format;
 mod markdown;
 mod plots;
 mod summary;
 
+pub use folder::{committing, write_atomically, OutputError, OutputFolder};
 pub use format::{fmt_number, fmt_seconds};
 pub use plots::{error_plot, Against};
 
@@ -15,8 +19,7 @@ use crate::gate::CaseOutcome;
 use crate::gate::Verdict;
 use crate::suite::{ResolvedSuite, SuiteRun};
 use serde::Serialize;
-use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// Counts of verdicts.
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
@@ -107,16 +110,15 @@ impl Report {
         summary::table(self)
     }
 
-    /// Writes `report.json`, `report.md` and the plots into `dir`; returns the files.
-    pub fn write(&self, dir: &Path) -> std::io::Result<Vec<PathBuf>> {
-        std::fs::create_dir_all(dir)?;
-        let mut written = Vec::new();
+    /// The files of the report: plots, `report.json` and `report.md` (name, content).
+    pub fn files(&self) -> std::io::Result<Vec<(String, Vec<u8>)>> {
+        let mut files = Vec::new();
         let mut plot_files = Vec::new();
         for (g, (case, sensor)) in self.groups().iter().enumerate() {
             let outcomes = self.group(case, *sensor);
             let sensor_kind = outcomes.first().map_or("", |o| o.sensor.as_str());
             let stem = format!("{:02}-{}-{sensor_kind}{sensor}", g + 1, slug(case));
-            let mut files = Vec::new();
+            let mut names = Vec::new();
             for (against, suffix, what) in [
                 (Against::Samples, "rmse", "error against samples"),
                 (Against::Seconds, "time", "error against time"),
@@ -124,23 +126,25 @@ impl Report {
                 let title = format!("{case} · {sensor_kind}[{sensor}] · {what}");
                 if let Some(svg) = error_plot(&title, &outcomes, against) {
                     let name = format!("{stem}.{suffix}.svg");
-                    let path = dir.join(&name);
-                    write_atomically(&path, svg.as_bytes())?;
-                    written.push(path);
-                    files.push(name);
+                    files.push((name.clone(), svg.into_bytes()));
+                    names.push(name);
                 }
             }
-            plot_files.push(((case.clone(), *sensor), files));
+            plot_files.push(((case.clone(), *sensor), names));
         }
         let json = serde_json::to_vec_pretty(self).map_err(std::io::Error::other)?;
-        let path = dir.join("report.json");
-        write_atomically(&path, &json)?;
-        written.push(path);
+        files.push(("report.json".into(), json));
         let md = markdown::render(self, &plot_files);
-        let path = dir.join("report.md");
-        write_atomically(&path, md.as_bytes())?;
-        written.push(path);
-        Ok(written)
+        files.push(("report.md".into(), md.into_bytes()));
+        Ok(files)
+    }
+
+    /// Writes `report.json`, `report.md` and the plots into the claimed `folder` in one
+    /// transaction (see [`OutputFolder::commit`]); returns the files.
+    pub fn write(&self, folder: &OutputFolder) -> std::io::Result<Vec<PathBuf>> {
+        let files = self.files()?;
+        folder.commit(&files)?;
+        Ok(files.iter().map(|(n, _)| folder.path().join(n)).collect())
     }
 }
 
@@ -160,21 +164,4 @@ fn slug(name: &str) -> String {
         s = s.replace("--", "-");
     }
     s.trim_matches('-').chars().take(48).collect()
-}
-
-/// Writes `bytes` to `path` atomically: a temporary file in the same folder, flushed to
-/// disk, then renamed over `path`.
-pub fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let dir = path.parent().unwrap_or(Path::new("."));
-    std::fs::create_dir_all(dir)?;
-    let name = path
-        .file_name()
-        .and_then(|n| n.to_str())
-        .unwrap_or("report");
-    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
-    let mut file = std::fs::File::create(&tmp)?;
-    file.write_all(bytes)?;
-    file.sync_all()?;
-    drop(file);
-    std::fs::rename(&tmp, path)
 }
