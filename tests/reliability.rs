@@ -179,3 +179,98 @@ fn a_new_report_leaves_no_stale_plot_and_no_temporary_beside_it() {
         .collect();
     assert!(beside.is_empty(), "{beside:?}");
 }
+
+// ---- Inputs and resources -------------------------------------------------------------
+
+#[test]
+fn deep_nesting_is_refused_before_parsing_naming_the_limit() {
+    for n in [65, 10_000, 1_000_000] {
+        let text = "[".repeat(n);
+        let t = Instant::now();
+        let e = furnace::suite::Suite::parse(&text, Path::new("deep.json")).unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("nested deeper than 64 levels (the limit)"),
+            "{e}"
+        );
+        assert!(e.to_string().starts_with("deep.json:1:65:"), "{e}");
+        assert!(
+            t.elapsed() < Duration::from_secs(1),
+            "{n}: {:?}",
+            t.elapsed()
+        );
+    }
+    // Brackets inside strings do not count; 64 levels are fine for the scan.
+    let name = format!("{{\"name\": \"{}\", \"cases\": []}}", "[".repeat(100));
+    let e = furnace::suite::Suite::parse(&name, Path::new("s.json")).unwrap_err();
+    assert!(!e.to_string().contains("nested deeper"), "{e}");
+}
+
+#[test]
+fn an_endless_or_huge_suite_file_is_refused_after_the_limit() {
+    let e = furnace::suite::ResolvedSuite::load(Path::new("/dev/zero")).unwrap_err();
+    assert!(
+        e.to_string().contains("larger than the limit of 16 MiB"),
+        "{e}"
+    );
+    let dir = scratch("huge-suite");
+    let big = file(&dir, "big.json", &" ".repeat((16 << 20) + 1));
+    let e = furnace::suite::Suite::load(&big).unwrap_err();
+    assert!(e.to_string().contains("16 MiB"), "{e}");
+    let o = furnace(&dir, &["run", "/dev/zero"]);
+    no_panic(&o);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("larger than the limit of 16 MiB"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn a_suite_with_a_byte_order_mark_is_read() {
+    let dir = scratch("bom");
+    let p = file(&dir, "bom.json", &format!("\u{feff}{TINY}"));
+    let suite = furnace::suite::Suite::load(&p).unwrap();
+    assert_eq!(suite.name, "tiny");
+}
+
+#[test]
+fn a_camera_of_too_many_pixels_is_refused_with_the_figure() {
+    let text = TINY.replace(
+        "\"width\": 2, \"height\": 2",
+        "\"width\": 100000, \"height\": 100000",
+    );
+    let e = furnace::suite::Suite::parse(&text, Path::new("cam.json")).unwrap_err();
+    let msg = e.to_string();
+    assert!(
+        msg.contains("cases[1].sensors[0].pinhole.width")
+            && msg.contains("100000 × 100000 = 10000000000 pixels is over the limit of 4096"),
+        "{msg}"
+    );
+    // 64 × 64 is within the limit.
+    let ok = TINY.replace(
+        "\"width\": 2, \"height\": 2",
+        "\"width\": 64, \"height\": 64",
+    );
+    furnace::suite::Suite::parse(&ok, Path::new("cam.json")).unwrap();
+}
+
+#[test]
+fn a_shard_whose_batches_cannot_fit_in_memory_is_refused_before_sampling() {
+    let dir = scratch("shard-memory");
+    file(
+        &dir,
+        "huge.json",
+        &TINY.replace("{\"samples\": 6000}", "{\"samples\": 1000000000000000}"),
+    );
+    let o = furnace(&dir, &["run", "huge.json", "--shard", "0/2"]);
+    no_panic(&o);
+    assert_eq!(o.status.code(), Some(2), "{}{}", stdout(&o), stderr(&o));
+    assert!(
+        stderr(&o).contains("GiB of batch records in memory, over the limit of 2 GiB"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!dir.join("reports").exists(), "nothing is written");
+}

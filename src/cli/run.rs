@@ -4,7 +4,8 @@ use super::progress::Bar;
 use super::{bad_input, claim, finish, print_out, Inconclusive, ShardArg};
 use crate::report::Report;
 use crate::runner::Shard;
-use crate::suite::{planned_samples, run_shard, run_suite, ResolvedSuite, RunOptions};
+use crate::study::JobPlan;
+use crate::suite::{jobs, planned_samples, run_shard, run_suite, ResolvedSuite, RunOptions};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -63,6 +64,18 @@ pub fn run(args: RunArgs) -> ExitCode {
         (None, None) => base.clone(),
         (None, Some(ShardArg { index, count })) => base.join(format!("shard-{index}-of-{count}")),
     };
+    if let Some(ShardArg { index, count }) = args.shard {
+        let bytes = shard_memory(&suite, seed, Shard { index, count });
+        if bytes > MAX_SHARD_MEMORY {
+            return bad_input(format!(
+                "shard {index} of {count} of {} would keep ≈ {:.1} GiB of batch records in memory, over the limit of {} GiB: cut the run into more shards (≈ {} or more), or give the cases a larger batch_size",
+                args.suite.display(),
+                bytes as f64 / (1u64 << 30) as f64,
+                MAX_SHARD_MEMORY >> 30,
+                (bytes as u128 * count as u128).div_ceil(MAX_SHARD_MEMORY as u128)
+            ));
+        }
+    }
     // Every problem with the output folder is found before any sampling.
     let folder = match claim(&dir, args.shard.is_none()) {
         Ok(f) => f,
@@ -142,4 +155,29 @@ fn merge_hint(out: Option<&std::path::Path>, base: &std::path::Path, count: u64)
             count - 1
         ),
     }
+}
+
+/// The most memory a shard's batch records may take (a shard keeps every batch it ran).
+const MAX_SHARD_MEMORY: u64 = 2 << 30;
+
+/// The memory a shard's batch records take, predicted from the plans: per batch a record
+/// of ≈ 64 bytes plus 48 per measurement (and bounce term).
+fn shard_memory(suite: &ResolvedSuite, seed: u64, shard: Shard) -> u64 {
+    jobs(suite, seed)
+        .iter()
+        .filter(|sj| sj.applicability.applies())
+        .map(|sj| {
+            let job = sj.job();
+            let plan = JobPlan::new(job.seed, job.replicas, job.budget.cap(), job.batch_size);
+            let batches = plan
+                .replica(0)
+                .shard_batches(shard)
+                .map(|b| b.end - b.start)
+                .unwrap_or(0);
+            let record = 64 + 48 * job.expected.len() as u64;
+            batches
+                .saturating_mul(plan.replicas as u64)
+                .saturating_mul(record)
+        })
+        .fold(0u64, u64::saturating_add)
 }

@@ -2,11 +2,15 @@
 //! (one number per line, or a JSON array), tested by the gate's own one-sample test
 //! against a closed form. Non-finite values (`NaN`, `inf`) are counted, and fail the gate.
 
+use super::locate::read_limited;
 use crate::estimators::Estimate;
 use crate::gate::{judge, GateError, GateReport, Sensitivity};
 use crate::stats::Accumulator;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
+
+/// The largest file of estimates read (256 MiB: ten million numbers).
+pub const MAX_EXTERNAL_BYTES: u64 = 256 << 20;
 
 /// The numbers read from a file.
 #[derive(Clone, Debug, PartialEq)]
@@ -41,7 +45,7 @@ fn number(s: &str) -> Option<f64> {
 /// one number per line (blank lines and lines starting with `#` are skipped).
 pub fn read_values(path: &Path) -> Result<ExternalValues, ExternalError> {
     let file = path.to_owned();
-    let text = std::fs::read_to_string(path).map_err(|source| ExternalError::Read {
+    let text = read_limited(path, MAX_EXTERNAL_BYTES).map_err(|source| ExternalError::Read {
         file: file.clone(),
         source,
     })?;

@@ -44,10 +44,7 @@ pub struct ResolvedEstimator {
 impl ResolvedSuite {
     /// Reads, checks and resolves a suite file.
     pub fn load(path: &Path) -> Result<Self, SuiteError> {
-        let text = std::fs::read_to_string(path).map_err(|source| SuiteError::Read {
-            file: path.to_owned(),
-            source,
-        })?;
+        let text = super::spec::read_suite_text(path)?;
         Self::from_text(text, path)
     }
 

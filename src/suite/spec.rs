@@ -2,7 +2,7 @@
 
 use super::error::{check, FieldError, SuiteError};
 use super::estimators::EstimatorName;
-use super::locate::{JsonPath, Locator};
+use super::locate::{bytes_text, read_limited, too_deep, JsonPath, Locator};
 use super::scenes::SceneSpec;
 use super::sensors::SensorSpec;
 use crate::gate::Sensitivity;
@@ -161,14 +161,29 @@ fn check_budget(budget: &Budget, at: &JsonPath, replicas: u32) -> Result<(), Fie
     }
 }
 
+/// The largest suite file furnace reads (16 MiB; the shipped suites are a few KiB).
+pub const MAX_SUITE_BYTES: u64 = 16 << 20;
+
+/// The most pixels of a pinhole camera (64 × 64).
+pub const MAX_PIXELS: u64 = 4096;
+
+/// The deepest nesting of arrays and objects in a suite file (the deepest valid suite
+/// nests about 10 levels).
+pub const MAX_SUITE_DEPTH: usize = 64;
+
+/// Reads a suite file's text: at most [`MAX_SUITE_BYTES`] (an endless file such as
+/// `/dev/zero` is refused after that many bytes), UTF-8, a byte order mark dropped.
+pub fn read_suite_text(path: &Path) -> Result<String, SuiteError> {
+    read_limited(path, MAX_SUITE_BYTES).map_err(|source| SuiteError::Read {
+        file: path.to_owned(),
+        source,
+    })
+}
+
 impl Suite {
     /// Reads and checks a suite file (see [`Suite::parse`]).
     pub fn load(path: &Path) -> Result<Self, SuiteError> {
-        let text = std::fs::read_to_string(path).map_err(|source| SuiteError::Read {
-            file: path.to_owned(),
-            source,
-        })?;
-        Self::parse(&text, path)
+        Self::parse(&read_suite_text(path)?, path)
     }
 
     /// Parses suite text and checks every field's range; `path` names it in errors.
@@ -177,7 +192,34 @@ impl Suite {
     ///
     /// The text is scanned for the places of its values only when there is an error to
     /// place (the scan's memory grows with the number of values).
+    ///
+    /// Text over [`MAX_SUITE_BYTES`] or nested deeper than [`MAX_SUITE_DEPTH`] is refused
+    /// before it is parsed, naming the limit.
     pub fn parse(text: &str, path: &Path) -> Result<Self, SuiteError> {
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        if text.len() as u64 > MAX_SUITE_BYTES {
+            return Err(SuiteError::Read {
+                file: path.to_owned(),
+                source: std::io::Error::new(
+                    std::io::ErrorKind::InvalidData,
+                    format!("larger than the limit of {}", bytes_text(MAX_SUITE_BYTES)),
+                ),
+            });
+        }
+        if let Some(offset) = too_deep(text, MAX_SUITE_DEPTH) {
+            let before = &text[..offset];
+            let line = before.matches('\n').count() + 1;
+            let column = offset - before.rfind('\n').map_or(0, |i| i + 1) + 1;
+            return Err(SuiteError::Invalid {
+                file: path.to_owned(),
+                line,
+                column,
+                field: JsonPath::root().to_string(),
+                message: format!(
+                    "arrays and objects are nested deeper than {MAX_SUITE_DEPTH} levels (the limit)"
+                ),
+            });
+        }
         let suite: Suite = serde_json::from_str(text).map_err(|e| {
             let locator = Locator::new(text);
             let (line, column) = (e.line(), e.column());
@@ -194,8 +236,37 @@ impl Suite {
         })?;
         suite
             .check()
+            .and_then(|()| suite.check_limits())
             .map_err(|e| located(path, &Locator::new(text), e))?;
         Ok(suite)
+    }
+
+    /// Limits on the work set up before any sampling: a camera's pixels (each one a
+    /// measurement with its closed form by quadrature, and a tally in every batch).
+    fn check_limits(&self) -> Result<(), FieldError> {
+        for (i, case) in self.cases.iter().enumerate() {
+            for (j, sensor) in case.sensors.iter().enumerate() {
+                if let SensorSpec::PinholeSpec(p) = sensor {
+                    let pixels = (p.width as u128) * (p.height as u128);
+                    if pixels > MAX_PIXELS as u128 {
+                        return Err(FieldError::new(
+                            JsonPath::root()
+                                .key("cases")
+                                .index(i)
+                                .key("sensors")
+                                .index(j)
+                                .key(sensor.name())
+                                .key("width"),
+                            format!(
+                                "width × height = {} × {} = {pixels} pixels is over the limit of {MAX_PIXELS} (each pixel is a measurement: a closed form by quadrature and a tally in every batch)",
+                                p.width, p.height
+                            ),
+                        ));
+                    }
+                }
+            }
+        }
+        Ok(())
     }
 
     fn check(&self) -> Result<(), FieldError> {
