@@ -340,8 +340,8 @@ pub fn read_limited(path: &std::path::Path, limit: u64) -> std::io::Result<Strin
 /// `16 MiB`, `512 KiB` or `100 bytes`.
 pub fn bytes_text(n: u64) -> String {
     match n {
-        _ if n >= 1 << 20 && n % (1 << 20) == 0 => format!("{} MiB", n >> 20),
-        _ if n >= 1 << 10 && n % (1 << 10) == 0 => format!("{} KiB", n >> 10),
+        _ if n >= 1 << 20 && n.is_multiple_of(1 << 20) => format!("{} MiB", n >> 20),
+        _ if n >= 1 << 10 && n.is_multiple_of(1 << 10) => format!("{} KiB", n >> 10),
         _ => format!("{n} bytes"),
     }
 }
