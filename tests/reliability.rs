@@ -274,3 +274,104 @@ fn a_shard_whose_batches_cannot_fit_in_memory_is_refused_before_sampling() {
     );
     assert!(!dir.join("reports").exists(), "nothing is written");
 }
+
+// ---- Numbers that would give a wrong verdict in `furnace check` ----------------------
+
+fn values_file(dir: &Path, name: &str, text: &str) -> furnace::suite::ExternalValues {
+    furnace::suite::read_values(&file(dir, name, text)).unwrap()
+}
+
+fn sensitivity() -> furnace::gate::Sensitivity {
+    furnace::gate::Sensitivity {
+        relative_bias: 0.005,
+        power: 0.9,
+    }
+}
+
+#[test]
+fn values_near_the_largest_double_do_not_pass_a_wrong_expected_value() {
+    let dir = scratch("overflow");
+    let text = "1e308\n1.7e308\n1.5e308\n".repeat(10);
+    let v = values_file(&dir, "big.txt", &text);
+    let r = furnace::suite::check_external(&v, -5.0, 1e-4, &sensitivity()).unwrap();
+    let t = &r.tests[0];
+    // Before: the variance overflowed, the standard error was inf and p = 1.
+    assert!(t.std_error.is_finite() && t.std_error > 0.0, "{t:?}");
+    assert_eq!(r.verdict, furnace::gate::Verdict::Fail, "{r}");
+    assert!(r.p_value < 1e-10, "{r}");
+    assert!((t.estimate - 1.4e308).abs() < 1e294, "{t:?}");
+    // The same numbers scaled to 1 give the same test.
+    let small = values_file(&dir, "small.txt", &"1\n1.7\n1.5\n".repeat(10));
+    let s = furnace::suite::check_external(&small, -5e-308, 1e-4, &sensitivity()).unwrap();
+    assert_eq!(s.verdict, r.verdict);
+    assert!((s.tests[0].statistic / t.statistic - 1.0).abs() < 1e-12);
+    // Tiny values: the variance does not underflow to 0.
+    let tiny = values_file(&dir, "tiny.txt", &"1e-310\n1.7e-310\n1.5e-310\n".repeat(10));
+    let u = furnace::suite::check_external(&tiny, 1.4e-310, 1e-4, &sensitivity()).unwrap();
+    assert!(u.tests[0].std_error > 0.0, "{u}");
+    assert_ne!(u.verdict, furnace::gate::Verdict::Fail, "{u}");
+}
+
+#[test]
+fn a_mean_equal_to_the_expected_value_still_has_its_interval() {
+    let dir = scratch("equal");
+    // Mean exactly 2, standard error 0.5/√3·… > 0.
+    let v = values_file(&dir, "eq.txt", "1.5\n2.5\n2\n1.5\n2.5\n2\n");
+    let r = furnace::suite::check_external(&v, 2.0, 1e-4, &sensitivity()).unwrap();
+    let t = &r.tests[0];
+    assert!(t.std_error > 0.1, "{t:?}");
+    // Before: [2, 2], zero width.
+    assert!(t.ci_low < 1.0 && t.ci_high > 3.0, "{t:?}");
+    assert!(((t.ci_low + t.ci_high) / 2.0 - 2.0).abs() < 1e-12);
+}
+
+#[test]
+fn byte_order_marks_trailing_comments_and_out_of_range_json_numbers_are_read() {
+    let dir = scratch("formats");
+    let v = values_file(&dir, "bom.txt", "\u{feff}1.0\n2.0 # run 2\n# a note\n3 #\n");
+    assert_eq!(v.values, [1.0, 2.0, 3.0]);
+    let j = values_file(&dir, "a.json", "[1e400, 1,\n \"NaN\", -2.5e-3]");
+    assert_eq!(j.values.len(), 4);
+    assert!(j.values[0] == f64::INFINITY && j.values[2].is_nan());
+    assert_eq!(j.values[3], -2.5e-3);
+    let e = furnace::suite::read_values(&file(&dir, "b.json", "[1,\n2,\n[3]]")).unwrap_err();
+    assert!(
+        e.to_string().contains("b.json:3: element 2 is \"[3]\""),
+        "{e}"
+    );
+    let e = furnace::suite::read_values(&file(&dir, "c.txt", "1\nx\n")).unwrap_err();
+    assert!(
+        e.to_string().contains("c.txt:2: \"x\" is not a number"),
+        "{e}"
+    );
+}
+
+#[test]
+fn check_prints_no_p_value_of_1_for_a_non_finite_failure_and_no_300_digit_numbers() {
+    let dir = scratch("check-print");
+    file(&dir, "nf.txt", "1\n2\nnan\n3\n");
+    let o = furnace(&dir, &["check", "--expected", "2", "nf.txt"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stdout(&o));
+    let out = stdout(&o);
+    assert!(out.contains("verdict: FAIL"), "{out}");
+    assert!(!out.contains("p-value: 1"), "{out}");
+    assert!(
+        out.contains("p-value: none (the 1 non-finite values fail"),
+        "{out}"
+    );
+
+    file(&dir, "big.txt", &"1e308\n1.7e308\n1.5e308\n".repeat(10));
+    let o = furnace(&dir, &["check", "--expected", "-5", "big.txt"]);
+    let out = stdout(&o);
+    assert_eq!(o.status.code(), Some(1), "{out}");
+    assert!(
+        out.contains("estimate: 1.3999999999999999e308 ± 5.4"),
+        "{out}"
+    );
+    assert!(out.contains("the values × 2^-1023"), "{out}");
+    file(&dir, "sub.txt", "1e-310\n2e-310\n3e-310\n");
+    let o = furnace(&dir, &["check", "--expected", "2e-310", "sub.txt"]);
+    let out = stdout(&o);
+    assert!(out.contains("estimate: 2e-310 ± 5.7"), "{out}");
+    assert!(!out.contains("0000000000"), "{out}");
+}

@@ -1,9 +1,9 @@
 //! `furnace check`: the gate's one-sample test on estimates made elsewhere.
 
-use super::{bad_input, exit_status, Inconclusive};
+use super::{bad_input, exit_status, print_out, Inconclusive};
 use crate::gate::Sensitivity;
 use crate::gate::Verdict;
-use crate::suite::{check_external, read_values};
+use crate::suite::{check_external, read_values, ExternalError};
 use std::path::Path;
 use std::process::ExitCode;
 
@@ -34,15 +34,23 @@ pub fn check(
     };
     let report = match check_external(&values, expected, alpha, &sensitivity) {
         Ok(r) => r,
-        Err(e) => return bad_input(format!("{}: {e}", file.display())),
+        Err(e @ ExternalError::Gate(_)) => return bad_input(format!("{}: {e}", file.display())),
+        Err(e) => return bad_input(e),
     };
-    println!("verdict: {}", report.verdict);
-    println!("p-value: {:.6e}", report.p_value);
+    let mut out = format!("verdict: {}\n", report.verdict);
+    let non_finite = report.tests.first().map_or(0, |t| t.non_finite);
+    if non_finite > 0 {
+        out += &format!(
+            "p-value: none (the {non_finite} non-finite values fail the test whatever the finite ones say)\n"
+        );
+    } else {
+        out += &format!("p-value: {:.6e}\n", report.p_value);
+    }
     if let Some(t) = report.tests.first() {
-        println!(
-            "estimate: {} ± {} (standard error), n = {}{}",
-            t.estimate,
-            t.std_error,
+        out += &format!(
+            "estimate: {} ± {} (standard error), n = {}{}\n",
+            num(t.estimate),
+            num(t.std_error),
             t.count,
             if t.non_finite > 0 {
                 format!(", {} non-finite", t.non_finite)
@@ -50,23 +58,34 @@ pub fn check(
                 String::new()
             }
         );
-        println!(
-            "interval: [{}, {}] at level {}",
-            t.ci_low,
-            t.ci_high,
+        out += &format!(
+            "interval: [{}, {}] at level {}\n",
+            num(t.ci_low),
+            num(t.ci_high),
             1.0 - alpha
         );
-        println!("expected: {expected}");
+        out += &format!("expected: {}\n", num(expected));
     }
     if let Some(p) = &report.power {
-        println!("{p}");
+        out += &format!("{p}\n");
     }
     if let Some(r) = &report.reason {
-        println!("reason: {r}");
+        out += &format!("reason: {r}\n");
     }
+    print_out(&out);
     exit_status(
         report.verdict == Verdict::Fail,
         report.verdict == Verdict::Inconclusive,
         inconclusive,
     )
+}
+
+/// A number as its shortest round-trip decimal, in scientific notation when it is huge
+/// or tiny (never 300 digits).
+pub(crate) fn num(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() || (1e-4..1e15).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
 }
