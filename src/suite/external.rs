@@ -178,7 +178,7 @@ pub fn check_external(
         estimator: "external estimates".into(),
         sensor: values.file.display().to_string(),
         terms: 1,
-        values: vec![acc.clone()],
+        values: vec![acc],
         samples: values.values.len() as u64,
         seconds: 0.0,
         diagnostics: Vec::new(),
