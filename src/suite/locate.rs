@@ -253,31 +253,6 @@ impl Scanner<'_> {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    const TEXT: &str =
-        "{\n  \"name\": \"x\",\n  \"cases\": [\n    {\"a\": 1, \"b\": [2, {\"c\": true}]}\n  ]\n}";
-
-    #[test]
-    fn paths_and_lines() {
-        let l = Locator::new(TEXT);
-        let c = JsonPath::root()
-            .key("cases")
-            .index(0)
-            .key("b")
-            .index(1)
-            .key("c");
-        assert_eq!(c.to_string(), "cases[0].b[1].c");
-        assert_eq!(l.line_of(&c), Some((4, 24)));
-        let off = l.offset(4, 28);
-        assert_eq!(l.path_at(off), Some(c));
-        assert_eq!(l.line_of(&JsonPath::root().key("name")), Some((2, 3)));
-        assert_eq!(l.nearest(&JsonPath::root().key("cases").index(7)), (3, 3));
-    }
-}
-
 /// The byte offset where `text`'s arrays and objects first nest deeper than `max`
 /// levels, if they do: a scan of the bytes with no allocation, made before parsing so
 /// that neither the parser nor the locator recurses without bound.
@@ -343,5 +318,30 @@ pub fn bytes_text(n: u64) -> String {
         _ if n >= 1 << 20 && n.is_multiple_of(1 << 20) => format!("{} MiB", n >> 20),
         _ if n >= 1 << 10 && n.is_multiple_of(1 << 10) => format!("{} KiB", n >> 10),
         _ => format!("{n} bytes"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TEXT: &str =
+        "{\n  \"name\": \"x\",\n  \"cases\": [\n    {\"a\": 1, \"b\": [2, {\"c\": true}]}\n  ]\n}";
+
+    #[test]
+    fn paths_and_lines() {
+        let l = Locator::new(TEXT);
+        let c = JsonPath::root()
+            .key("cases")
+            .index(0)
+            .key("b")
+            .index(1)
+            .key("c");
+        assert_eq!(c.to_string(), "cases[0].b[1].c");
+        assert_eq!(l.line_of(&c), Some((4, 24)));
+        let off = l.offset(4, 28);
+        assert_eq!(l.path_at(off), Some(c));
+        assert_eq!(l.line_of(&JsonPath::root().key("name")), Some((2, 3)));
+        assert_eq!(l.nearest(&JsonPath::root().key("cases").index(7)), (3, 3));
     }
 }
