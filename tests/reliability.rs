@@ -375,3 +375,69 @@ fn check_prints_no_p_value_of_1_for_a_non_finite_failure_and_no_300_digit_number
     assert!(out.contains("estimate: 2e-310 ± 5.7"), "{out}");
     assert!(!out.contains("0000000000"), "{out}");
 }
+
+// ---- Report text ----------------------------------------------------------------------
+
+#[test]
+fn a_case_name_with_a_newline_or_a_tag_does_not_go_raw_into_the_report_or_the_console() {
+    let dir = scratch("evil-name");
+    let evil = "evil\\n# <script>alert(1)</script> | x";
+    file(
+        &dir,
+        "evil.json",
+        &TINY.replacen("\"name\": \"furnace\"", &format!("\"name\": \"{evil}\""), 1),
+    );
+    let o = furnace(&dir, &["run", "evil.json", "--out", "out"]);
+    assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
+    let md = std::fs::read_to_string(dir.join("out/report.md")).unwrap();
+    assert!(!md.contains("<script>"), "{md}");
+    assert!(
+        md.contains(
+            "## evil↵\\# &lt;script&gt;alert\\(1\\)&lt;/script&gt; \\| x · radiance_meter[0]"
+        ),
+        "{md}"
+    );
+    assert!(!md.lines().any(|l| l.starts_with("# <script")), "{md}");
+    // The JSON keeps the name as written.
+    let report = read_json(&dir.join("out/report.json"));
+    assert_eq!(
+        report["cases"][0]["case"],
+        "evil\n# <script>alert(1)</script> | x"
+    );
+    // The console table keeps one line per row.
+    let out = stdout(&o);
+    assert!(
+        out.lines().filter(|l| l.starts_with("evil↵# ")).count() == 4,
+        "{out}"
+    );
+}
+
+#[test]
+fn the_console_and_report_md_show_each_row_s_resolution_and_label_the_interval() {
+    let dir = scratch("resolution");
+    file(&dir, "tiny.json", TINY);
+    let o = furnace(&dir, &["run", "tiny.json", "--out", "out"]);
+    assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
+    let out = stdout(&o);
+    let header = out.lines().next().unwrap();
+    assert!(
+        header.contains("estimate ± CI half-width") && header.contains("resolution"),
+        "{out}"
+    );
+    assert!(
+        out.contains("± is the half-width of the 1 − α confidence interval"),
+        "{out}"
+    );
+    let report = read_json(&dir.join("out/report.json"));
+    let md = std::fs::read_to_string(dir.join("out/report.md")).unwrap();
+    assert!(md.contains("| p-value | resolution | samples |"), "{md}");
+    for c in report["cases"].as_array().unwrap() {
+        if c["verdict"] == "not_applicable" {
+            continue;
+        }
+        let r = c["power"]["resolution"].as_f64().unwrap();
+        let shown = format!("{r:.2e}");
+        assert!(md.contains(&format!("| {shown} |")), "{shown} not in {md}");
+        assert!(out.contains(&format!(" {shown}  ")), "{shown} not in {out}");
+    }
+}

@@ -1,6 +1,6 @@
 //! `report.md`: the tables a person reads, one per case and sensor, with the plots.
 
-use super::format::{fmt_number, fmt_seconds};
+use super::format::{fmt_number, fmt_resolution, fmt_seconds, md_text};
 use super::Report;
 use crate::gate::Verdict;
 use crate::gate::{CaseOutcome, SLOPE_LEVEL};
@@ -31,7 +31,7 @@ fn estimate(c: &CaseOutcome) -> String {
 fn slope(c: &CaseOutcome) -> String {
     match (&c.convergence, &c.convergence_note) {
         (Some(f), _) => format!("{:.3} [{:.3}, {:.3}]", f.slope, f.ci_low, f.ci_high),
-        (None, Some(note)) if c.verdict != Verdict::NotApplicable => note.clone(),
+        (None, Some(note)) if c.verdict != Verdict::NotApplicable => md_text(note),
         _ => "—".into(),
     }
 }
@@ -48,7 +48,7 @@ fn row(c: &CaseOutcome) -> String {
         String::new()
     };
     format!(
-        "| {name} | {} | {}{pixel} | {} | {} | {} | {} | {} | {} | {} |",
+        "| {name} | {} | {}{pixel} | {} | {} | {} | {} | {} | {} | {} | {} |",
         verdict(c),
         estimate(c),
         fmt_number(Some(c.expected), 7),
@@ -57,6 +57,7 @@ fn row(c: &CaseOutcome) -> String {
         } else {
             format!("{:.3e}", c.p_value)
         },
+        fmt_resolution(c.power.as_ref()),
         if c.samples > 0 {
             c.samples.to_string()
         } else {
@@ -73,14 +74,18 @@ fn row(c: &CaseOutcome) -> String {
 pub fn render(report: &Report, plots: &[((String, usize), Vec<String>)]) -> String {
     let mut out = String::new();
     let t = &report.tally;
-    let _ = writeln!(out, "# furnace report: `{}`\n", report.suite);
+    let _ = writeln!(out, "# furnace report: {}\n", md_text(&report.suite));
     if let Some(d) = &report.description {
-        let _ = writeln!(out, "{d}\n");
+        let _ = writeln!(out, "{}\n", md_text(d));
     }
     let _ = writeln!(
         out,
-        "furnace {} · suite `{}` · seed {} · {} shard(s) · {:.1} s\n",
-        report.furnace_version, report.suite_file, report.seed, report.shards, report.seconds
+        "furnace {} · suite {} · seed {} · {} shard(s) · {:.1} s\n",
+        report.furnace_version,
+        md_text(&report.suite_file),
+        report.seed,
+        report.shards,
+        report.seconds
     );
     let _ = writeln!(
         out,
@@ -99,12 +104,12 @@ pub fn render(report: &Report, plots: &[((String, usize), Vec<String>)]) -> Stri
         let _ = writeln!(
             out,
             "> **Partial report**: the run was interrupted. The rows below are the jobs that finished (an interrupted job is judged on its finished rounds); these did not run: {}.\n",
-            report.not_run.join("; ")
+            md_text(&report.not_run.join("; "))
         );
     }
     let _ = writeln!(
         out,
-        "Estimates are `mean ± half-width` of the `1 − α` confidence interval; p-values are two-sided, Holm-adjusted over a sensor's measurements. σ² is the variance of one sample, t the time one thread spends per sample, efficiency `1/(σ² t)` (higher is better). The slope is that of ln RMSE against ln N across replicas, with its {:.0}% interval (a guide: the points are nested prefixes of the same replicas); Monte Carlo gives −0.5.\n",
+        "Estimates are `mean ± half-width` of the `1 − α` confidence interval; p-values are two-sided, Holm-adjusted over a sensor's measurements. σ² is the variance of one sample, t the time one thread spends per sample, efficiency `1/(σ² t)` (higher is better). The resolution is the smallest relative bias the test rejects with the power asked for (`none`: every expected value is 0, so a multiplicative bias cannot show). The slope is that of ln RMSE against ln N across replicas, with its {:.0}% interval (a guide: the points are nested prefixes of the same replicas); Monte Carlo gives −0.5.\n",
         100.0 * SLOPE_LEVEL
     );
     for ((case, sensor), files) in plots {
@@ -114,14 +119,17 @@ pub fn render(report: &Report, plots: &[((String, usize), Vec<String>)]) -> Stri
             .filter(|c| &c.case == case && c.sensor_index == *sensor)
             .collect();
         let Some(first) = rows.first() else { continue };
-        let _ = writeln!(out, "## {case} · {}[{sensor}]\n", first.sensor);
+        let _ = writeln!(out, "## {} · {}[{sensor}]\n", md_text(case), first.sensor);
         let _ = writeln!(
             out,
             "Scene `{}`; {}; α = {:e}; expected from {}.\n",
-            first.scene, first.sensor_description, first.alpha, first.expected_source
+            first.scene,
+            md_text(&first.sensor_description),
+            first.alpha,
+            md_text(&first.expected_source)
         );
-        let _ = writeln!(out, "| estimator | verdict | estimate | expected | p-value | samples | σ² | t | 1/(σ²t) | slope |");
-        let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|---|");
+        let _ = writeln!(out, "| estimator | verdict | estimate | expected | p-value | resolution | samples | σ² | t | 1/(σ²t) | slope |");
+        let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|---|---|");
         for c in &rows {
             let _ = writeln!(out, "{}", row(c));
         }
@@ -157,10 +165,10 @@ pub fn render(report: &Report, plots: &[((String, usize), Vec<String>)]) -> Stri
                 Verdict::Pass => "passes",
             };
             if let Some(r) = &c.reason {
-                let _ = writeln!(out, "- `{}` {what}: {r}", c.estimator);
+                let _ = writeln!(out, "- `{}` {what}: {}", c.estimator, md_text(r));
             }
             for d in &c.diagnostics {
-                let _ = writeln!(out, "- `{}`: note: {d}", c.estimator);
+                let _ = writeln!(out, "- `{}`: note: {}", c.estimator, md_text(d));
             }
         }
         if !files.is_empty() {

@@ -1,6 +1,6 @@
 //! The summary table printed at the end of a run.
 
-use super::format::fmt_number;
+use super::format::{fmt_number, fmt_resolution, plain_text};
 use super::Report;
 use crate::gate::Verdict;
 use std::fmt::Write;
@@ -19,8 +19,14 @@ pub fn table(report: &Report) -> String {
     let mut out = String::new();
     let _ = writeln!(
         out,
-        "{:<30} {:<18} {:<22} {:>26} {:>12} {:>10}  verdict",
-        "case", "sensor", "estimator", "estimate ± CI", "expected", "p-value"
+        "{:<30} {:<18} {:<22} {:>26} {:>12} {:>10} {:>10}  verdict",
+        "case",
+        "sensor",
+        "estimator",
+        "estimate ± CI half-width",
+        "expected",
+        "p-value",
+        "resolution"
     );
     for c in &report.cases {
         let est = match (c.estimate, c.ci_low, c.ci_high) {
@@ -38,20 +44,25 @@ pub fn table(report: &Report) -> String {
         let verdict = c.verdict.label();
         let _ = writeln!(
             out,
-            "{:<30} {:<18} {:<22} {:>26} {:>12} {:>10}  {verdict}",
-            clip(&c.case, 30),
+            "{:<30} {:<18} {:<22} {:>26} {:>12} {:>10} {:>10}  {verdict}",
+            clip(&plain_text(&c.case), 30),
             clip(&format!("{}[{}]", c.sensor, c.sensor_index), 18),
             clip(&c.estimator, 22),
             est,
             fmt_number(Some(c.expected), 7),
-            p
+            p,
+            fmt_resolution(c.power.as_ref())
         );
         if matches!(c.verdict, Verdict::Fail | Verdict::Inconclusive) {
             if let Some(r) = &c.reason {
-                let _ = writeln!(out, "    {r}");
+                let _ = writeln!(out, "    {}", plain_text(r));
             }
         }
     }
+    let _ = writeln!(
+        out,
+        "± is the half-width of the 1 − α confidence interval of each row's α (the interval a reason quotes as CI); resolution is the smallest relative bias the test rejects with the power asked for"
+    );
     let t = &report.tally;
     let _ = writeln!(
         out,
