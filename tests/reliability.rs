@@ -441,3 +441,164 @@ fn the_console_and_report_md_show_each_row_s_resolution_and_label_the_interval()
         assert!(out.contains(&format!(" {shown}  ")), "{shown} not in {out}");
     }
 }
+
+// ---- Shards ---------------------------------------------------------------------------
+
+fn tiny_shard(index: u64, count: u64) -> furnace::suite::ShardFile {
+    let s = furnace::suite::ResolvedSuite::from_text(TINY.into(), Path::new("tiny.json")).unwrap();
+    let stop = std::sync::atomic::AtomicBool::new(false);
+    let options = furnace::suite::RunOptions {
+        seed: 5,
+        stop: &stop,
+    };
+    furnace::suite::run_shard(
+        &s,
+        furnace::runner::Shard { index, count },
+        &options,
+        &furnace::suite::Quiet,
+    )
+    .unwrap()
+}
+
+fn merge_error(shards: Vec<furnace::suite::ShardFile>) -> String {
+    furnace::suite::merge_shards(shards)
+        .unwrap_err()
+        .to_string()
+}
+
+#[test]
+fn shard_files_are_validated_field_by_field_without_allocating_or_panicking() {
+    let (a, b) = (tiny_shard(0, 2), tiny_shard(1, 2));
+    furnace::suite::merge_shards(vec![a.clone(), b.clone()]).unwrap();
+
+    // A count of 2^62 (before: an abort allocating 2^62 flags).
+    let mut huge = a.clone();
+    huge.shard.count = 1 << 62;
+    let mut huge_b = b.clone();
+    huge_b.shard.count = 1 << 62;
+    assert_eq!(
+        merge_error(vec![huge, huge_b]),
+        "shard 2 of 4611686018427387904 is missing"
+    );
+    // An index beyond the count (before: "shard 5 of 3 appears twice").
+    let mut out = a.clone();
+    out.shard = furnace::runner::Shard { index: 5, count: 3 };
+    assert_eq!(
+        merge_error(vec![out]),
+        "shard 5 of 3: the index must be below the count"
+    );
+    // A duplicated batch (before: "batch 17 is missing").
+    let mut dup = b.clone();
+    let batch = dup.jobs[0].replicas[0][3].clone();
+    dup.jobs[0].replicas[0].insert(3, batch.clone());
+    let msg = merge_error(vec![a.clone(), dup]);
+    assert!(
+        msg.contains(&format!("batch {} appears twice", batch.index)),
+        "{msg}"
+    );
+    // A tally array of the wrong length (before: a panic on an index).
+    let mut short = b.clone();
+    short.jobs[0].replicas[1][0].tally.values.clear();
+    let msg = merge_error(vec![a.clone(), short]);
+    assert!(
+        msg.contains("has 0 tallies where the job has 1 values"),
+        "{msg}"
+    );
+    // A batch whose sample count is not the plan's (before: merged silently).
+    let mut one = b.clone();
+    one.jobs[0].replicas[2][1].samples = 1;
+    let msg = merge_error(vec![a.clone(), one]);
+    assert!(
+        msg.contains("has 1 samples where the plan has 128"),
+        "{msg}"
+    );
+    // A batch of another shard's range.
+    let mut moved = b.clone();
+    moved.jobs[0].replicas[0][0].index = 0;
+    let msg = merge_error(vec![a.clone(), moved]);
+    assert!(
+        msg.contains("is not one of shard 1 of 2's batches"),
+        "{msg}"
+    );
+    // Replicas of the wrong count.
+    let mut fewer = b.clone();
+    fewer.jobs[0].replicas.pop();
+    let msg = merge_error(vec![a.clone(), fewer]);
+    assert!(msg.contains("2 replicas where the plan has 3"), "{msg}");
+    // A job the suite does not have.
+    let mut alien = b.clone();
+    alien.jobs[0].case = 99;
+    let msg = merge_error(vec![a.clone(), alien]);
+    assert!(
+        msg.contains("is not an applicable job of the suite"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn an_edited_or_foreign_shard_file_is_refused_naming_its_path() {
+    let dir = scratch("shard-files");
+    file(&dir, "tiny.json", TINY);
+    for i in 0..2 {
+        let shard = format!("{i}/2");
+        let o = furnace(&dir, &["run", "tiny.json", "--shard", &shard]);
+        assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
+        // The hint names the default folders and the report folder.
+        assert!(
+            stdout(&o).contains("furnace merge reports/tiny/shard-*-of-2 --out reports/tiny"),
+            "{}",
+            stdout(&o)
+        );
+    }
+    let p0 = "reports/tiny/shard-0-of-2";
+    let p1 = "reports/tiny/shard-1-of-2";
+    let good = std::fs::read_to_string(dir.join(p1).join("shard.json")).unwrap();
+    let o = furnace(&dir, &["merge", p0, p1, "--out", "merged"]);
+    assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
+
+    // A hand-edited mean (before: merged, exit 0).
+    let at = good.find("\"mean\":").unwrap() + "\"mean\":".len();
+    let digit = good[at..].find(|c: char| c.is_ascii_digit()).unwrap() + at;
+    let mut edited = good.clone();
+    let d = edited.as_bytes()[digit];
+    edited.replace_range(digit..digit + 1, if d == b'9' { "8" } else { "9" });
+    std::fs::write(dir.join(p1).join("shard.json"), &edited).unwrap();
+    let o = furnace(&dir, &["merge", p0, p1, "--out", "merged2"]);
+    assert_eq!(o.status.code(), Some(2), "{}{}", stdout(&o), stderr(&o));
+    assert!(
+        stderr(&o).contains(&format!(
+            "{p1}/shard.json: its content does not match its digest"
+        )),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!dir.join("merged2/report.json").exists());
+
+    // A bad format names the shard's path, not the suite's (before: "tiny.json is not
+    // a furnace shard file").
+    std::fs::write(
+        dir.join(p1).join("shard.json"),
+        good.replace("\"furnace-shard-2\"", "\"furnace-shard-0\""),
+    )
+    .unwrap();
+    let o = furnace(&dir, &["merge", p0, p1]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains(&format!(
+            "{p1}/shard.json: not a furnace shard file of this version (format \"furnace-shard-0\""
+        )),
+        "{}",
+        stderr(&o)
+    );
+    // With --out, the hint names that folder.
+    let o = furnace(
+        &dir,
+        &["run", "tiny.json", "--shard", "1/2", "--out", "mine/s1"],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
+    assert!(
+        stdout(&o).contains("furnace merge mine/s1 <the other 1 shard outputs>"),
+        "{}",
+        stdout(&o)
+    );
+}

@@ -2,19 +2,18 @@
 
 use super::{bad_input, claim, finish, Inconclusive};
 use crate::report::Report;
-use crate::suite::{merge_shards, ShardFile};
+use crate::suite::{merge_named_shards, MergeError, ShardFile};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-fn read(part: &Path) -> Result<ShardFile, String> {
+/// A shard output (its folder, or its `shard.json`) with the path that names it.
+fn read(part: &Path) -> Result<(String, ShardFile), MergeError> {
     let file = if part.is_dir() {
         part.join("shard.json")
     } else {
         part.to_owned()
     };
-    let text = std::fs::read_to_string(&file)
-        .map_err(|e| format!("{}: cannot read: {e}", file.display()))?;
-    serde_json::from_str(&text).map_err(|e| format!("{}: not a shard file: {e}", file.display()))
+    Ok((file.display().to_string(), ShardFile::read(&file)?))
 }
 
 pub fn merge(parts: Vec<PathBuf>, out: Option<PathBuf>, inconclusive: Inconclusive) -> ExitCode {
@@ -22,7 +21,7 @@ pub fn merge(parts: Vec<PathBuf>, out: Option<PathBuf>, inconclusive: Inconclusi
         Ok(s) => s,
         Err(e) => return bad_input(e),
     };
-    let (suite, run) = match merge_shards(shards) {
+    let (suite, run) = match merge_named_shards(shards) {
         Ok(r) => r,
         Err(e) => return bad_input(e),
     };

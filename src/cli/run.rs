@@ -99,10 +99,11 @@ pub fn run(args: RunArgs) -> ExitCode {
             let bar = Bar::new(planned_samples(&suite, seed, Some(shard)));
             let file = pool.install(|| run_shard(&suite, shard, &options, &bar));
             bar.finish();
-            let file = match file {
+            let mut file = match file {
                 Ok(f) => f,
                 Err(e) => return bad_input(e),
             };
+            file.seal();
             let json = match serde_json::to_vec(&file) {
                 Ok(j) => j,
                 Err(e) => return bad_input(e),

@@ -40,7 +40,10 @@ pub use sensors::{
     BuiltSensor, IrradianceMeterSpec, PinholeSpec, RadianceMeterSpec, RegionSpec, SensorRecipe,
     SensorSpec,
 };
-pub use shard::{merge_shards, MergeError, ShardFile, ShardJob, SHARD_FORMAT};
+pub use shard::{
+    fnv1a_hex, merge_named_shards, merge_shards, MergeError, ShardFile, ShardJob, MAX_SHARD_BYTES,
+    SHARD_FORMAT,
+};
 pub use spec::{Budget, Case, Expected, GivenValues, Suite};
 
 /// The JSON Schema of a suite file, generated from [`Suite`].

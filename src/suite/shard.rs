@@ -12,8 +12,20 @@ use serde::{Deserialize, Serialize};
 use std::path::Path;
 use thiserror::Error;
 
-/// The format tag of a shard file.
-pub const SHARD_FORMAT: &str = "furnace-shard-1";
+/// The format tag of a shard file (2: with digests).
+pub const SHARD_FORMAT: &str = "furnace-shard-2";
+
+/// The largest shard file read (1 GiB).
+pub const MAX_SHARD_BYTES: u64 = 1 << 30;
+
+/// FNV-1a (64 bits) of `bytes`, as 16 hex digits: a digest that detects an edited or
+/// corrupted file (not a signature: whoever edits the file can recompute it).
+pub fn fnv1a_hex(bytes: &[u8]) -> String {
+    let h = bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
+    });
+    format!("{h:016x}")
+}
 
 /// One shard's output (`shard.json`).
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -22,12 +34,18 @@ pub struct ShardFile {
     pub furnace_version: String,
     pub suite_file: String,
     pub suite_text: String,
+    /// [`fnv1a_hex`] of `suite_text`.
+    #[serde(default)]
+    pub suite_digest: String,
     pub seed: u64,
     pub shard: Shard,
     /// Interrupted: it cannot be merged.
     pub partial: bool,
     pub seconds: f64,
     pub jobs: Vec<ShardJob>,
+    /// [`fnv1a_hex`] of the file's JSON with this field empty ([`ShardFile::seal`]).
+    #[serde(default)]
+    pub digest: String,
 }
 
 /// One job's batches in this shard, per replica, in batch order.
@@ -48,21 +66,79 @@ impl ShardFile {
             furnace_version: env!("CARGO_PKG_VERSION").into(),
             suite_file: suite.file.display().to_string(),
             suite_text: suite.text.clone(),
+            suite_digest: fnv1a_hex(suite.text.as_bytes()),
             seed,
             shard,
             partial: false,
             seconds: 0.0,
             jobs: Vec::new(),
+            digest: String::new(),
         }
     }
+
+    /// The digest of the file's content (its JSON with `digest` empty).
+    pub fn content_digest(&self) -> String {
+        let mut c = self.clone();
+        c.digest.clear();
+        fnv1a_hex(&serde_json::to_vec(&c).unwrap_or_default())
+    }
+
+    /// Sets the digests, just before the file is written.
+    pub fn seal(&mut self) {
+        self.suite_digest = fnv1a_hex(self.suite_text.as_bytes());
+        self.digest = self.content_digest();
+    }
+
+    /// Reads a shard file: at most [`MAX_SHARD_BYTES`], its format checked, and its
+    /// digests (of the content and of the suite text) verified, every error naming `path`.
+    pub fn read(path: &Path) -> Result<Self, MergeError> {
+        let name = path.display().to_string();
+        let text = super::locate::read_limited(path, MAX_SHARD_BYTES)
+            .map_err(|e| MergeError::Read(name.clone(), e))?;
+        let file: ShardFile = serde_json::from_str(&text).map_err(|e| {
+            // Name the format first when that is what is wrong.
+            match serde_json::from_str::<FormatOnly>(&text) {
+                Ok(f) if f.format != SHARD_FORMAT => MergeError::Format(name.clone(), f.format),
+                _ => MergeError::NotShard(name.clone(), e.to_string()),
+            }
+        })?;
+        if file.format != SHARD_FORMAT {
+            return Err(MergeError::Format(name, file.format));
+        }
+        if file.digest.is_empty() || file.digest != file.content_digest() {
+            return Err(MergeError::Digest(name, "its content"));
+        }
+        if file.suite_digest != fnv1a_hex(file.suite_text.as_bytes()) {
+            return Err(MergeError::Digest(name, "its suite text"));
+        }
+        Ok(file)
+    }
+}
+
+/// Just the format tag of a shard file.
+#[derive(Deserialize)]
+struct FormatOnly {
+    format: String,
 }
 
 #[derive(Debug, Error)]
 pub enum MergeError {
     #[error("nothing to merge: give the shard outputs")]
     NoShards,
-    #[error("{0} is not a furnace shard file (format {1:?})")]
+    #[error("{0}: cannot read: {1}")]
+    Read(String, std::io::Error),
+    #[error("{0}: not a furnace shard file: {1}")]
+    NotShard(String, String),
+    #[error("{0}: not a furnace shard file of this version (format {1:?}; this furnace reads {SHARD_FORMAT:?}: run the shard again)")]
     Format(String, String),
+    #[error(
+        "{0}: {1} does not match its digest: the file was edited or damaged; run the shard again"
+    )]
+    Digest(String, &'static str),
+    #[error("{0}: {1}")]
+    Invalid(String, String),
+    #[error("shard {index} of {count}: the index must be below the count")]
+    ShardOutOfRange { index: u64, count: u64 },
     #[error("shard {index} of {count} was interrupted and is partial; run it again")]
     Partial { index: u64, count: u64 },
     #[error("the shards do not belong to one run: {0}")]
@@ -83,19 +159,31 @@ pub enum MergeError {
     Study { job: String, source: StudyError },
 }
 
-fn check_shards(shards: &[ShardFile]) -> Result<(), MergeError> {
-    let first = shards.first().ok_or(MergeError::NoShards)?;
+fn check_shards(shards: &[(String, ShardFile)]) -> Result<(), MergeError> {
+    let (_, first) = shards.first().ok_or(MergeError::NoShards)?;
     let count = first.shard.count;
-    let mut seen = vec![false; count as usize];
-    for s in shards {
+    let mut seen = std::collections::BTreeSet::new();
+    for (name, s) in shards {
         if s.format != SHARD_FORMAT {
-            return Err(MergeError::Format(s.suite_file.clone(), s.format.clone()));
+            return Err(MergeError::Format(name.clone(), s.format.clone()));
+        }
+        if s.shard.count == 0 || s.shard.index >= s.shard.count {
+            return Err(MergeError::ShardOutOfRange {
+                index: s.shard.index,
+                count: s.shard.count,
+            });
         }
         if s.partial {
             return Err(MergeError::Partial {
                 index: s.shard.index,
                 count: s.shard.count,
             });
+        }
+        if !(s.seconds.is_finite() && s.seconds >= 0.0) {
+            return Err(MergeError::Invalid(
+                name.clone(),
+                format!("`seconds` is {}, not a duration", s.seconds),
+            ));
         }
         let differs = [
             (
@@ -109,28 +197,110 @@ fn check_shards(shards: &[ShardFile]) -> Result<(), MergeError> {
         if let Some((_, what)) = differs.iter().find(|(d, _)| *d) {
             return Err(MergeError::Mismatch((*what).into()));
         }
-        let i = s.shard.index as usize;
-        if i >= seen.len() || seen[i] {
+        if !seen.insert(s.shard.index) {
             return Err(MergeError::DuplicateShard {
                 index: s.shard.index,
                 count,
             });
         }
-        seen[i] = true;
     }
-    if let Some(i) = seen.iter().position(|s| !s) {
+    if seen.len() as u64 != count {
+        // The first index not seen (the set is sorted, and holds fewer than `count`).
+        let missing = seen
+            .iter()
+            .enumerate()
+            .find(|&(i, &x)| i as u64 != x)
+            .map_or(seen.len() as u64, |(i, _)| i as u64);
         return Err(MergeError::MissingShard {
-            index: i as u64,
+            index: missing,
             count,
         });
     }
     Ok(())
 }
 
+/// Checks one job's part in one shard against the plan: the replicas, and every batch's
+/// index (in this shard's range), sample count (the plan's) and tally length.
+fn check_part(
+    name: &str,
+    job: &str,
+    part: &ShardJob,
+    plan: &crate::study::JobPlan,
+    shard: Shard,
+    values: usize,
+) -> Result<(), MergeError> {
+    let bad = |m: String| MergeError::Invalid(name.to_owned(), format!("job {job}: {m}"));
+    if part.replicas.len() != plan.replicas as usize {
+        return Err(bad(format!(
+            "{} replicas where the plan has {}",
+            part.replicas.len(),
+            plan.replicas
+        )));
+    }
+    if !(part.seconds.is_finite() && part.seconds >= 0.0) {
+        return Err(bad(format!("`seconds` is {}", part.seconds)));
+    }
+    for (r, batches) in part.replicas.iter().enumerate() {
+        let rp = plan.replica(r as u32);
+        let range = rp.shard_batches(shard).map_err(|e| bad(e.to_string()))?;
+        for b in batches {
+            if !range.contains(&b.index) {
+                return Err(bad(format!(
+                    "replica {r}: batch {} is not one of shard {} of {}'s batches {}..{}",
+                    b.index, shard.index, shard.count, range.start, range.end
+                )));
+            }
+            let samples = rp.batch_len(b.index);
+            if b.samples != samples {
+                return Err(bad(format!(
+                    "replica {r}: batch {} has {} samples where the plan has {samples}",
+                    b.index, b.samples
+                )));
+            }
+            if b.tally.values.len() != values {
+                return Err(bad(format!(
+                    "replica {r}: batch {} has {} tallies where the job has {values} values",
+                    b.index,
+                    b.tally.values.len()
+                )));
+            }
+            for acc in &b.tally.values {
+                if acc.total() != b.samples || acc.m2() < 0.0 {
+                    return Err(bad(format!(
+                        "replica {r}: batch {} has a tally of {} samples (m2 {}) in a batch of {}",
+                        b.index,
+                        acc.total(),
+                        acc.m2(),
+                        b.samples
+                    )));
+                }
+            }
+            if !(b.tally.seconds.is_finite() && b.tally.seconds >= 0.0) {
+                return Err(bad(format!(
+                    "replica {r}: batch {} has `seconds` {}",
+                    b.index, b.tally.seconds
+                )));
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Merges the outputs of every shard of one run into what the unsharded run gives.
 pub fn merge_shards(shards: Vec<ShardFile>) -> Result<(ResolvedSuite, SuiteRun), MergeError> {
+    let named = shards
+        .into_iter()
+        .map(|s| (format!("shard {} of {}", s.shard.index, s.shard.count), s))
+        .collect();
+    merge_named_shards(named)
+}
+
+/// As [`merge_shards`], with each shard named (by its path) in errors.
+pub fn merge_named_shards(
+    shards: Vec<(String, ShardFile)>,
+) -> Result<(ResolvedSuite, SuiteRun), MergeError> {
     check_shards(&shards)?;
-    let first = &shards[0];
+    let first = &shards[0].1;
     let suite = ResolvedSuite::from_text(first.suite_text.clone(), Path::new(&first.suite_file))?;
     let seed = first.seed;
     let mut run = SuiteRun {
@@ -138,10 +308,33 @@ pub fn merge_shards(shards: Vec<ShardFile>) -> Result<(ResolvedSuite, SuiteRun),
         outcomes: Vec::new(),
         interrupted: false,
         not_run: Vec::new(),
-        seconds: shards.iter().map(|s| s.seconds).sum(),
+        seconds: shards.iter().map(|(_, s)| s.seconds).sum(),
         shards: first.shard.count,
     };
-    for sj in jobs(&suite, seed) {
+    let all = jobs(&suite, seed);
+    // Every job a shard carries is one of the suite's, once.
+    for (name, f) in &shards {
+        let mut keys = std::collections::BTreeSet::new();
+        for j in &f.jobs {
+            let key = (j.case, j.sensor, j.estimator);
+            let known = all.iter().any(|sj| {
+                (sj.key.case, sj.key.sensor, sj.key.estimator) == key && sj.applicability.applies()
+            });
+            if !known {
+                return Err(MergeError::Invalid(
+                    name.clone(),
+                    format!("job {key:?} (case, sensor, estimator) is not an applicable job of the suite"),
+                ));
+            }
+            if !keys.insert(key) {
+                return Err(MergeError::Invalid(
+                    name.clone(),
+                    format!("job {key:?} (case, sensor, estimator) appears twice"),
+                ));
+            }
+        }
+    }
+    for sj in all {
         if let Applicability::NotApplicable { reason } = &sj.applicability {
             run.outcomes.push(sj.not_applicable(reason.clone()));
             continue;
@@ -151,29 +344,34 @@ pub fn merge_shards(shards: Vec<ShardFile>) -> Result<(ResolvedSuite, SuiteRun),
             source,
         };
         let plan = sj.job().plan().map_err(study_error)?;
-        let parts: Vec<&ShardJob> = shards
-            .iter()
-            .flat_map(|f| f.jobs.iter())
-            .filter(|j| {
+        let values = sj.job().expected.len();
+        let mut parts: Vec<&ShardJob> = Vec::new();
+        for (name, f) in &shards {
+            for j in f.jobs.iter().filter(|j| {
                 (j.case, j.sensor, j.estimator) == (sj.key.case, sj.key.sensor, sj.key.estimator)
-            })
-            .collect();
+            }) {
+                check_part(name, &sj.name, j, &plan, f.shard, values)?;
+                parts.push(j);
+            }
+        }
         let mut replicas: Vec<Vec<BatchRecord>> = vec![Vec::new(); plan.replicas as usize];
         for part in &parts {
-            for (r, batches) in part.replicas.iter().enumerate().take(replicas.len()) {
+            for (r, batches) in part.replicas.iter().enumerate() {
                 replicas[r].extend(batches.iter().cloned());
             }
         }
         for (r, batches) in replicas.iter_mut().enumerate() {
             batches.sort_by_key(|b| b.index);
-            if let Some(b) =
-                (0..plan.batches()).find(|&b| batches.get(b as usize).map(|x| x.index) != Some(b))
-            {
-                let source = if batches.iter().filter(|x| x.index == b).count() > 1 {
-                    RunError::DuplicateBatch(b)
-                } else {
-                    RunError::MissingBatch(b)
-                };
+            let duplicate = batches
+                .windows(2)
+                .find(|w| w[0].index == w[1].index)
+                .map(|w| RunError::DuplicateBatch(w[0].index));
+            let missing = || {
+                (0..plan.batches())
+                    .find(|&b| batches.get(b as usize).map(|x| x.index) != Some(b))
+                    .map(RunError::MissingBatch)
+            };
+            if let Some(source) = duplicate.or_else(missing) {
                 return Err(MergeError::Batches {
                     job: sj.name.clone(),
                     replica: r,
