@@ -602,3 +602,236 @@ fn an_edited_or_foreign_shard_file_is_refused_naming_its_path() {
         stdout(&o)
     );
 }
+
+// ---- Fuzzing --------------------------------------------------------------------------
+//
+// Mutated suites and shard files go through the resolve and merge paths: any outcome but
+// a panic (or an abort) is fine. `cargo test` runs a bounded count; a longer run:
+//
+//     FURNACE_FUZZ_CASES=100000 FURNACE_FUZZ_SEED=1 cargo test --release --test reliability fuzz
+
+use proptest::prelude::*;
+
+fn fuzz_cases(default: u32) -> u32 {
+    std::env::var("FURNACE_FUZZ_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default)
+}
+
+/// A fixed seed, so that `cargo test` is reproducible; `FURNACE_FUZZ_SEED` picks another.
+fn fuzz_seed() -> proptest::test_runner::RngSeed {
+    proptest::test_runner::RngSeed::Fixed(
+        std::env::var("FURNACE_FUZZ_SEED")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(10),
+    )
+}
+
+/// Numbers at the edges of what JSON and f64 and u64 hold.
+const EXTREMES: &[&str] = &[
+    "0",
+    "-0",
+    "-1",
+    "1e308",
+    "-1e308",
+    "1e400",
+    "1e-320",
+    "4.9e-324",
+    "18446744073709551615",
+    "18446744073709551616",
+    "9223372036854775808",
+    "-9223372036854775809",
+    "4611686018427387904",
+    "0.9999999999999999",
+    "1.0000000000000002",
+    "64",
+    "65",
+    "4097",
+    "NaN",
+    "null",
+    "true",
+    "\"\"",
+    "[]",
+    "{}",
+];
+
+#[derive(Clone, Debug)]
+enum Mutation {
+    /// Flip the bits `mask` of the byte at (a fraction of) the length.
+    Flip(f64, u8),
+    /// Cut the text at a fraction of its length.
+    Truncate(f64),
+    /// Put `n` nested `[` (or `{"a":`) at a fraction of the length.
+    Nest(f64, usize, bool),
+    /// Replace the `k`-th number of the text by an extreme.
+    Extreme(usize, usize),
+    /// Duplicate a slice of the text.
+    Repeat(f64, f64),
+}
+
+fn mutation() -> impl Strategy<Value = Mutation> {
+    prop_oneof![
+        (0.0..1.0f64, 1u8..=255).prop_map(|(p, m)| Mutation::Flip(p, m)),
+        (0.0..1.0f64).prop_map(Mutation::Truncate),
+        (0.0..1.0f64, 1usize..2000, any::<bool>()).prop_map(|(p, n, o)| Mutation::Nest(p, n, o)),
+        (0usize..400, 0..EXTREMES.len()).prop_map(|(k, e)| Mutation::Extreme(k, e)),
+        (0.0..1.0f64, 0.0..0.2f64).prop_map(|(p, l)| Mutation::Repeat(p, l)),
+    ]
+}
+
+fn at(bytes: &[u8], p: f64) -> usize {
+    ((bytes.len() as f64 * p) as usize).min(bytes.len())
+}
+
+/// The byte ranges of the JSON numbers of `text` (outside strings).
+fn numbers(text: &[u8]) -> Vec<(usize, usize)> {
+    let (mut out, mut i, mut in_string) = (Vec::new(), 0, false);
+    while i < text.len() {
+        let c = text[i];
+        if in_string {
+            if c == b'\\' {
+                i += 1;
+            } else if c == b'"' {
+                in_string = false;
+            }
+        } else if c == b'"' {
+            in_string = true;
+        } else if c == b'-' || c.is_ascii_digit() {
+            let start = i;
+            while i < text.len() && (text[i].is_ascii_digit() || b"+-.eE".contains(&text[i])) {
+                i += 1;
+            }
+            out.push((start, i));
+            continue;
+        }
+        i += 1;
+    }
+    out
+}
+
+fn mutate(text: &[u8], ms: &[Mutation]) -> Vec<u8> {
+    let mut t = text.to_vec();
+    for m in ms {
+        match *m {
+            Mutation::Flip(p, mask) => {
+                let i = at(&t, p);
+                if i < t.len() {
+                    t[i] ^= mask;
+                }
+            }
+            Mutation::Truncate(p) => {
+                let i = at(&t, p);
+                t.truncate(i);
+            }
+            Mutation::Nest(p, n, object) => {
+                let i = at(&t, p);
+                let unit: &[u8] = if object { b"{\"a\":" } else { b"[" };
+                let nest: Vec<u8> = unit.iter().copied().cycle().take(unit.len() * n).collect();
+                t.splice(i..i, nest);
+            }
+            Mutation::Extreme(k, e) => {
+                let nums = numbers(&t);
+                if !nums.is_empty() {
+                    let (a, b) = nums[k % nums.len()];
+                    t.splice(a..b, EXTREMES[e].bytes());
+                }
+            }
+            Mutation::Repeat(p, l) => {
+                let a = at(&t, p);
+                let b = (a + at(&t, l)).min(t.len());
+                let piece = t[a..b].to_vec();
+                t.splice(b..b, piece);
+            }
+        }
+    }
+    t
+}
+
+fn shipped_suites() -> Vec<(String, Vec<u8>)> {
+    ["quick", "standard", "planted"]
+        .iter()
+        .map(|n| {
+            let p = format!("suites/{n}.json");
+            (p.clone(), std::fs::read(&p).unwrap())
+        })
+        .chain(std::iter::once((
+            "tiny.json".into(),
+            TINY.as_bytes().to_vec(),
+        )))
+        .collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: fuzz_cases(48),
+        failure_persistence: None,
+        rng_seed: fuzz_seed(),
+        ..ProptestConfig::default()
+    })]
+
+    #[test]
+    fn fuzz_mutated_suites_resolve_or_are_refused_without_a_panic(
+        which in 0usize..4,
+        ms in proptest::collection::vec(mutation(), 1..4),
+    ) {
+        let suites = shipped_suites();
+        let (name, text) = &suites[which];
+        let bytes = mutate(text, &ms);
+        // Through the file reader (limits, UTF-8, BOM) and the resolver.
+        let dir = std::env::temp_dir().join(format!("furnace-fuzz-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join(format!("{}.json", which));
+        std::fs::write(&path, &bytes).unwrap();
+        if let Ok(s) = furnace::suite::ResolvedSuite::load(&path) {
+            // What resolves has a plan for every job.
+            let _ = furnace::suite::planned_samples(&s, 1, None);
+        }
+        if let Ok(text) = String::from_utf8(bytes) {
+            let _ = furnace::suite::Suite::parse(&text, Path::new(name));
+        }
+    }
+}
+
+/// A sealed shard file of the tiny suite (one shard of one), as JSON.
+fn sealed_shard() -> &'static str {
+    static TEXT: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    TEXT.get_or_init(|| {
+        let mut f = tiny_shard(0, 1);
+        f.seal();
+        serde_json::to_string(&f).unwrap()
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: fuzz_cases(48),
+        failure_persistence: None,
+        rng_seed: fuzz_seed(),
+        ..ProptestConfig::default()
+    })]
+
+    #[test]
+    fn fuzz_mutated_shard_files_merge_or_are_refused_without_a_panic(
+        ms in proptest::collection::vec(mutation(), 1..4),
+        reseal in any::<bool>(),
+    ) {
+        let bytes = mutate(sealed_shard().as_bytes(), &ms);
+        let dir = std::env::temp_dir().join(format!("furnace-fuzz-shard-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("shard.json");
+        // Resealed: the digest matches, so the validation behind it is what is fuzzed.
+        let resealed = reseal
+            .then(|| serde_json::from_slice::<furnace::suite::ShardFile>(&bytes).ok())
+            .flatten()
+            .map(|mut f| {
+                f.seal();
+                serde_json::to_vec(&f).unwrap()
+            });
+        std::fs::write(&path, resealed.as_deref().unwrap_or(&bytes)).unwrap();
+        if let Ok(f) = furnace::suite::ShardFile::read(&path) {
+            let _ = furnace::suite::merge_named_shards(vec![("shard.json".into(), f)]);
+        }
+    }
+}
