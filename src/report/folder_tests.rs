@@ -144,3 +144,21 @@ fn bad_output_folders_are_refused_with_the_reason() {
     let e = OutputFolder::claim(&link, true).unwrap_err();
     assert!(e.to_string().contains("symbolic link"), "{e}");
 }
+
+#[test]
+fn a_killed_run_s_lock_and_temporaries_are_taken_over_by_the_next_run() {
+    let root = scratch("killed");
+    let out = root.join("out");
+    std::fs::create_dir_all(root.join(".out.new-AbC123/deep")).unwrap();
+    std::fs::write(root.join(".out.new-AbC123/report.json"), "half").unwrap();
+    std::fs::write(root.join(".out.lock"), "999999999").unwrap();
+    // A sibling folder's temporaries are not ours.
+    std::fs::create_dir_all(root.join(".other.new-XyZ")).unwrap();
+    let folder = OutputFolder::claim(&out, true).unwrap();
+    assert_eq!(
+        std::fs::read_to_string(root.join(".out.lock")).unwrap(),
+        std::process::id().to_string()
+    );
+    assert_eq!(names(&root), [".other.new-XyZ", ".out.lock", "out"]);
+    drop(folder);
+}
