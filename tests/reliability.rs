@@ -555,6 +555,22 @@ fn an_edited_or_foreign_shard_file_is_refused_naming_its_path() {
     let good = std::fs::read_to_string(dir.join(p1).join("shard.json")).unwrap();
     let o = furnace(&dir, &["merge", p0, p1, "--out", "merged"]);
     assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
+    // An --out that is a file is refused before the merge, and the file is kept.
+    file(&dir, "a-file", "x");
+    let o = furnace(&dir, &["merge", p0, p1, "--out", "a-file"]);
+    assert_eq!(o.status.code(), Some(2), "{}{}", stdout(&o), stderr(&o));
+    assert!(
+        stderr(&o).contains("a-file: is a file, not a folder"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(stdout(&o).is_empty(), "{}", stdout(&o));
+    assert_eq!(std::fs::read_to_string(dir.join("a-file")).unwrap(), "x");
+    // Merged into the folder that holds the shards: they are carried over.
+    let o = furnace(&dir, &["merge", p0, p1]);
+    assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
+    assert!(dir.join("reports/tiny/report.json").exists());
+    assert!(dir.join(p0).join("shard.json").exists() && dir.join(p1).join("shard.json").exists());
 
     // A hand-edited mean (before: merged, exit 0).
     let at = good.find("\"mean\":").unwrap() + "\"mean\":".len();

@@ -21,14 +21,33 @@ pub fn merge(parts: Vec<PathBuf>, out: Option<PathBuf>, inconclusive: Inconclusi
         Ok(s) => s,
         Err(e) => return bad_input(e),
     };
+    // The output folder is claimed before the merge replays the rounds (a bias budget's
+    // pilot samples): its name comes from the suite the shards carry.
+    let name = shards.first().and_then(|(path, f)| {
+        crate::suite::Suite::parse(&f.suite_text, Path::new(path))
+            .ok()
+            .map(|s| s.name)
+    });
+    let dir = match (out, name) {
+        (Some(out), _) => out,
+        (None, Some(name)) => PathBuf::from("reports").join(name),
+        // An invalid suite: the merge names the error.
+        (None, None) => PathBuf::new(),
+    };
+    let folder = if dir.as_os_str().is_empty() {
+        None
+    } else {
+        match claim(&dir, true) {
+            Ok(f) => Some(f),
+            Err(code) => return code,
+        }
+    };
     let (suite, run) = match merge_named_shards(shards) {
         Ok(r) => r,
         Err(e) => return bad_input(e),
     };
-    let dir = out.unwrap_or_else(|| PathBuf::from("reports").join(&suite.suite.name));
-    let folder = match claim(&dir, true) {
-        Ok(f) => f,
-        Err(code) => return code,
+    let Some(folder) = folder else {
+        return bad_input("the shards carry no valid suite");
     };
     finish(&Report::new(&suite, &run), &folder, inconclusive)
 }
