@@ -38,7 +38,7 @@ pub fn check(
         Err(e) => return bad_input(e),
     };
     let mut out = format!("verdict: {}\n", report.verdict);
-    let non_finite = report.tests.first().map_or(0, |t| t.non_finite);
+    let non_finite = values.values.iter().filter(|v| !v.is_finite()).count();
     if non_finite > 0 {
         out += &format!(
             "p-value: none (the {non_finite} non-finite values fail the test whatever the finite ones say)\n"
