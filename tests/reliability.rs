@@ -268,11 +268,23 @@ fn a_shard_whose_batches_cannot_fit_in_memory_is_refused_before_sampling() {
     no_panic(&o);
     assert_eq!(o.status.code(), Some(2), "{}{}", stdout(&o), stderr(&o));
     assert!(
-        stderr(&o).contains("GiB of batch records in memory, over the limit of 2 GiB"),
+        stderr(&o)
+            .contains("GiB of batch records in memory (with their JSON), over the limit of 2 GiB"),
         "{}",
         stderr(&o)
     );
     assert!(!dir.join("reports").exists(), "nothing is written");
+    // Six million one-sample batches (measured before: a 2.5 GB peak and a 1.1 GB shard).
+    file(
+        &dir,
+        "bs1.json",
+        &TINY
+            .replace("{\"samples\": 6000}", "{\"samples\": 2000000}")
+            .replace("\"batch_size\": 128", "\"batch_size\": 1"),
+    );
+    let o = furnace(&dir, &["run", "bs1.json", "--shard", "0/1"]);
+    assert_eq!(o.status.code(), Some(2), "{}{}", stdout(&o), stderr(&o));
+    assert!(stderr(&o).contains("≈ 2.7 GiB"), "{}", stderr(&o));
 }
 
 // ---- Numbers that would give a wrong verdict in `furnace check` ----------------------

@@ -68,7 +68,7 @@ pub fn run(args: RunArgs) -> ExitCode {
         let bytes = shard_memory(&suite, seed, Shard { index, count });
         if bytes > MAX_SHARD_MEMORY {
             return bad_input(format!(
-                "shard {index} of {count} of {} would keep ≈ {:.1} GiB of batch records in memory, over the limit of {} GiB: cut the run into more shards (≈ {} or more), or give the cases a larger batch_size",
+                "shard {index} of {count} of {} would keep ≈ {:.1} GiB of batch records in memory (with their JSON), over the limit of {} GiB: cut the run into more shards (≈ {} or more), or give the cases a larger batch_size",
                 args.suite.display(),
                 bytes as f64 / (1u64 << 30) as f64,
                 MAX_SHARD_MEMORY >> 30,
@@ -161,8 +161,9 @@ fn merge_hint(out: Option<&std::path::Path>, base: &std::path::Path, count: u64)
 /// The most memory a shard's batch records may take (a shard keeps every batch it ran).
 const MAX_SHARD_MEMORY: u64 = 2 << 30;
 
-/// The memory a shard's batch records take, predicted from the plans: per batch a record
-/// of ≈ 64 bytes plus 48 per measurement (and bounce term).
+/// The memory a shard's batch records take, predicted from the plans, with the JSON they
+/// are written as: per batch ≈ 340 bytes plus 150 per measurement (and bounce term)
+/// (measured: 6·10⁶ one-value batches peaked at 2.5 GB, and wrote 1.1 GB of JSON).
 fn shard_memory(suite: &ResolvedSuite, seed: u64, shard: Shard) -> u64 {
     jobs(suite, seed)
         .iter()
@@ -175,7 +176,7 @@ fn shard_memory(suite: &ResolvedSuite, seed: u64, shard: Shard) -> u64 {
                 .shard_batches(shard)
                 .map(|b| b.end - b.start)
                 .unwrap_or(0);
-            let record = 64 + 48 * job.expected.len() as u64;
+            let record = 340 + 150 * job.expected.len() as u64;
             batches
                 .saturating_mul(plan.replicas as u64)
                 .saturating_mul(record)

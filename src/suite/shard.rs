@@ -15,8 +15,9 @@ use thiserror::Error;
 /// The format tag of a shard file (2: with digests).
 pub const SHARD_FORMAT: &str = "furnace-shard-2";
 
-/// The largest shard file read (1 GiB).
-pub const MAX_SHARD_BYTES: u64 = 1 << 30;
+/// The largest shard file read (2 GiB: `furnace run --shard` refuses a shard whose
+/// records and JSON would take more).
+pub const MAX_SHARD_BYTES: u64 = 2 << 30;
 
 /// FNV-1a (64 bits) of `bytes`, as 16 hex digits: a digest that detects an edited or
 /// corrupted file (not a signature: whoever edits the file can recompute it).
