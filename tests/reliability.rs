@@ -228,6 +228,24 @@ fn an_endless_or_huge_suite_file_is_refused_after_the_limit() {
 }
 
 #[test]
+fn a_flat_file_of_millions_of_values_is_refused_before_the_locator_runs() {
+    // Before: 1.1 GB peak to place the error of a 16 MiB `[0,0,0,…` (the locator keeps a
+    // span with its path for every value).
+    let text = format!(
+        "{{\"name\": \"x\", \"cases\": [{}x]}}",
+        "0,".repeat(4 << 20)
+    );
+    let t = Instant::now();
+    let e = furnace::suite::Suite::parse(&text, Path::new("flat.json")).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("holds more than 1048576 values (the limit)"),
+        "{e}"
+    );
+    assert!(t.elapsed() < Duration::from_secs(1), "{:?}", t.elapsed());
+}
+
+#[test]
 fn a_suite_with_a_byte_order_mark_is_read() {
     let dir = scratch("bom");
     let p = file(&dir, "bom.json", &format!("\u{feff}{TINY}"));

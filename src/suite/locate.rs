@@ -283,6 +283,35 @@ pub fn too_deep(text: &str, max: usize) -> Option<usize> {
     None
 }
 
+/// The byte offset where `text` first holds more than `max` values (counted as the
+/// separators and openers outside strings, an upper bound of the values before them), if
+/// it does: the locator's memory grows with the values, so they are bounded before it runs.
+pub fn too_many_values(text: &str, max: usize) -> Option<usize> {
+    let (mut values, mut in_string, mut escaped) = (1usize, false, false);
+    for (i, &b) in text.as_bytes().iter().enumerate() {
+        if in_string {
+            match b {
+                _ if escaped => escaped = false,
+                b'\\' => escaped = true,
+                b'"' => in_string = false,
+                _ => {}
+            }
+            continue;
+        }
+        match b {
+            b'"' => in_string = true,
+            b'[' | b'{' | b',' => {
+                values += 1;
+                if values > max {
+                    return Some(i);
+                }
+            }
+            _ => {}
+        }
+    }
+    None
+}
+
 /// Reads at most `limit` bytes of UTF-8 text from `path` (a byte order mark is dropped):
 /// a larger file, or an endless one such as `/dev/zero`, is refused after `limit + 1`
 /// bytes, never read into memory whole.

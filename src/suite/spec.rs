@@ -2,7 +2,7 @@
 
 use super::error::{check, FieldError, SuiteError};
 use super::estimators::EstimatorName;
-use super::locate::{bytes_text, read_limited, too_deep, JsonPath, Locator};
+use super::locate::{bytes_text, read_limited, too_deep, too_many_values, JsonPath, Locator};
 use super::scenes::SceneSpec;
 use super::sensors::SensorSpec;
 use crate::gate::Sensitivity;
@@ -164,6 +164,11 @@ fn check_budget(budget: &Budget, at: &JsonPath, replicas: u32) -> Result<(), Fie
 /// The largest suite file furnace reads (16 MiB; the shipped suites are a few KiB).
 pub const MAX_SUITE_BYTES: u64 = 16 << 20;
 
+/// The most values (numbers, strings, arrays, objects) in a suite file: a camera's given
+/// values are at most 4096 per sensor, and the locator that places an error keeps a span
+/// per value.
+pub const MAX_SUITE_VALUES: usize = 1 << 20;
+
 /// The most pixels of a pinhole camera (64 × 64).
 pub const MAX_PIXELS: u64 = 4096;
 
@@ -206,7 +211,22 @@ impl Suite {
                 ),
             });
         }
-        if let Some(offset) = too_deep(text, MAX_SUITE_DEPTH) {
+        let limit = too_deep(text, MAX_SUITE_DEPTH)
+            .map(|o| {
+                (
+                    o,
+                    format!("arrays and objects are nested deeper than {MAX_SUITE_DEPTH} levels (the limit)"),
+                )
+            })
+            .or_else(|| {
+                too_many_values(text, MAX_SUITE_VALUES).map(|o| {
+                    (
+                        o,
+                        format!("the file holds more than {MAX_SUITE_VALUES} values (the limit)"),
+                    )
+                })
+            });
+        if let Some((offset, message)) = limit {
             let before = &text[..offset];
             let line = before.matches('\n').count() + 1;
             let column = offset - before.rfind('\n').map_or(0, |i| i + 1) + 1;
@@ -215,9 +235,7 @@ impl Suite {
                 line,
                 column,
                 field: JsonPath::root().to_string(),
-                message: format!(
-                    "arrays and objects are nested deeper than {MAX_SUITE_DEPTH} levels (the limit)"
-                ),
+                message,
             });
         }
         let suite: Suite = serde_json::from_str(text).map_err(|e| {
