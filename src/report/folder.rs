@@ -83,7 +83,7 @@ fn fnv1a(bytes: &[u8]) -> u64 {
 impl OutputFolder {
     /// Claims `dir` for a run: locks it, and checks that it can be written, before any
     /// sampling. `report`: the folder will receive a report (it may hold only report
-    /// files, hidden lock files and folders); otherwise it receives single files.
+    /// files, hidden files and folders); otherwise it receives single files.
     pub fn claim(dir: &Path, report: bool) -> Result<Self, OutputError> {
         let io = |action: &'static str| {
             let dir = dir.to_owned();
@@ -140,9 +140,9 @@ impl OutputFolder {
                 let e = e.map_err(io("list it"))?;
                 let n = e.file_name().to_string_lossy().into_owned();
                 let kind = e.file_type().map_err(io("list it"))?;
-                let allowed = kind.is_dir()
-                    || is_report_file(&n)
-                    || (n.starts_with('.') && n.ends_with(".lock"));
+                // Folders and hidden files (`.gitkeep`, sibling shards' locks) are
+                // carried over by a commit; report files are replaced.
+                let allowed = kind.is_dir() || is_report_file(&n) || n.starts_with('.');
                 if !allowed {
                     return Err(OutputError::Foreign {
                         dir: dir.to_owned(),

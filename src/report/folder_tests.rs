@@ -56,11 +56,15 @@ fn a_commit_replaces_the_whole_report_and_carries_over_folders() {
     std::fs::write(out.join("shard-0-of-2/shard.json"), "{}").unwrap();
     std::fs::write(out.join("report.json"), "old").unwrap();
     std::fs::write(out.join("07-old-case-pinhole0.rmse.svg"), "<svg/>").unwrap();
+    std::fs::write(out.join(".gitkeep"), "").unwrap();
     let folder = OutputFolder::claim(&out, true).unwrap();
     folder
         .commit(&files(&[("report.json", "new"), ("report.md", "# new")]))
         .unwrap();
-    assert_eq!(names(&out), ["report.json", "report.md", "shard-0-of-2"]);
+    assert_eq!(
+        names(&out),
+        [".gitkeep", "report.json", "report.md", "shard-0-of-2"]
+    );
     assert_eq!(
         std::fs::read_to_string(out.join("report.json")).unwrap(),
         "new"
