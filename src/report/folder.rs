@@ -8,8 +8,9 @@
 //!
 //! A report is then [`committed`](OutputFolder::commit) as one transaction: every file is
 //! written into a fresh sibling folder with a random name (created exclusively, so a link
-//! planted there cannot redirect a write), the old folder is moved aside and the new one
-//! moved into its place, so a reader sees the old report or the new one, never a mix, and
+//! planted there cannot redirect a write), and the new folder is exchanged with the old
+//! one in one step (Linux `renameat2`; elsewhere the old folder is moved aside and the new
+//! one into its place), so a reader sees the old report or the new one, never a mix, and
 //! no file of an earlier report (a stale plot) survives beside the new one. Anything in
 //! the folder that is not a report file (the shard folders of a merged run) is carried
 //! over. On every failure path the temporaries are removed and the old report is left as
@@ -282,6 +283,16 @@ impl OutputFolder {
                 carried.push(n);
             }
         }
+        if exists {
+            // One atomic exchange where the system has it (Linux `renameat2`): a reader
+            // sees the old folder or the new one at every instant.
+            if exchange(new.path(), &self.dir).is_ok() {
+                // `new` now holds the previous report: removed when it drops.
+                return Ok(());
+            }
+        }
+        // Elsewhere, two renames: the old folder aside, the new one into place (for an
+        // instant between them the folder is absent, never mixed).
         let old = if exists {
             let old = match self.temp_dir("old-") {
                 Ok(o) => o,
@@ -329,6 +340,18 @@ impl Drop for OutputFolder {
             drop(file);
         }
     }
+}
+
+/// Exchanges two paths atomically (Linux `renameat2(RENAME_EXCHANGE)`).
+#[cfg(any(target_os = "linux", target_os = "android"))]
+fn exchange(a: &Path, b: &Path) -> std::io::Result<()> {
+    use rustix::fs::{renameat_with, RenameFlags, CWD};
+    renameat_with(CWD, a, CWD, b, RenameFlags::EXCHANGE).map_err(std::io::Error::from)
+}
+
+#[cfg(not(any(target_os = "linux", target_os = "android")))]
+fn exchange(_: &Path, _: &Path) -> std::io::Result<()> {
+    Err(std::io::Error::from(std::io::ErrorKind::Unsupported))
 }
 
 /// Writes `bytes` to `path` atomically: an exclusively created temporary with a random

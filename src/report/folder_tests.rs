@@ -166,3 +166,38 @@ fn a_killed_run_s_lock_and_temporaries_are_taken_over_by_the_next_run() {
     assert_eq!(names(&root), [".other.new-XyZ", ".out.lock", "out"]);
     drop(folder);
 }
+
+#[test]
+fn a_reader_never_finds_the_report_missing_or_torn_while_commits_replace_it() {
+    let root = scratch("reader");
+    let out = root.join("out");
+    let folder = OutputFolder::claim(&out, true).unwrap();
+    let big = |c: char| c.to_string().repeat(64 * 1024);
+    folder
+        .commit(&files(&[("report.json", &big('a'))]))
+        .unwrap();
+    let done = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let reader = {
+        let (done, path) = (done.clone(), out.join("report.json"));
+        std::thread::spawn(move || {
+            let mut reads = 0u64;
+            while !done.load(std::sync::atomic::Ordering::Relaxed) {
+                let text = std::fs::read_to_string(&path).expect("the report is always there");
+                let first = text.chars().next().unwrap();
+                assert!(text.len() == 64 * 1024 && text.chars().all(|c| c == first));
+                reads += 1;
+            }
+            reads
+        })
+    };
+    for i in 0..200 {
+        let c = if i % 2 == 0 { 'b' } else { 'a' };
+        folder
+            .commit(&files(&[("report.json", &big(c)), ("report.md", "x")]))
+            .unwrap();
+    }
+    done.store(true, std::sync::atomic::Ordering::Relaxed);
+    assert!(reader.join().unwrap() > 0);
+    drop(folder);
+    assert_eq!(names(&root), ["out"]);
+}
