@@ -1,20 +1,19 @@
 //! `furnace merge`: the shards of one run into its report.
 
-use super::{bad_input, finish, Inconclusive};
+use super::{bad_input, claim, finish, Inconclusive};
 use crate::report::Report;
-use crate::suite::{merge_shards, ShardFile};
+use crate::suite::{merge_named_shards, MergeError, ShardFile};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-fn read(part: &Path) -> Result<ShardFile, String> {
+/// A shard output (its folder, or its `shard.json`) with the path that names it.
+fn read(part: &Path) -> Result<(String, ShardFile), MergeError> {
     let file = if part.is_dir() {
         part.join("shard.json")
     } else {
         part.to_owned()
     };
-    let text = std::fs::read_to_string(&file)
-        .map_err(|e| format!("{}: cannot read: {e}", file.display()))?;
-    serde_json::from_str(&text).map_err(|e| format!("{}: not a shard file: {e}", file.display()))
+    Ok((file.display().to_string(), ShardFile::read(&file)?))
 }
 
 pub fn merge(
@@ -27,10 +26,33 @@ pub fn merge(
         Ok(s) => s,
         Err(e) => return bad_input(e),
     };
-    let (suite, run) = match merge_shards(shards, family) {
+    // The output folder is claimed before the merge replays the rounds (a bias budget's
+    // pilot samples): its name comes from the suite the shards carry.
+    let name = shards.first().and_then(|(path, f)| {
+        crate::suite::Suite::parse(&f.suite_text, Path::new(path))
+            .ok()
+            .map(|s| s.name)
+    });
+    let dir = match (out, name) {
+        (Some(out), _) => out,
+        (None, Some(name)) => PathBuf::from("reports").join(name),
+        // An invalid suite: the merge names the error.
+        (None, None) => PathBuf::new(),
+    };
+    let folder = if dir.as_os_str().is_empty() {
+        None
+    } else {
+        match claim(&dir, true) {
+            Ok(f) => Some(f),
+            Err(code) => return code,
+        }
+    };
+    let (suite, run) = match merge_named_shards(shards, family) {
         Ok(r) => r,
         Err(e) => return bad_input(e),
     };
-    let dir = out.unwrap_or_else(|| PathBuf::from("reports").join(&suite.suite.name));
-    finish(&Report::new(&suite, &run), &dir, inconclusive)
+    let Some(folder) = folder else {
+        return bad_input("the shards carry no valid suite");
+    };
+    finish(&Report::new(&suite, &run), &folder, inconclusive)
 }
