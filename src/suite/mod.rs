@@ -27,8 +27,8 @@ pub use external::{check_external, read_values, ExternalError, ExternalValues};
 pub use locate::{JsonPath, Locator};
 pub use resolve::{ResolvedCase, ResolvedEstimator, ResolvedSensor, ResolvedSuite};
 pub use run::{
-    jobs, planned_samples, run_shard, run_suite, JobKey, Observer, Quiet, RunOptions, SuiteJob,
-    SuiteRun, SuiteRunError,
+    jobs, planned_samples, run_suite, JobKey, Observer, Quiet, RunOptions, SuiteJob, SuiteRun,
+    SuiteRunError,
 };
 pub use scenes::{
     BuiltScene, CustomScene, FurnaceBoxSpec, FurnaceSphereSpec, LightSpec, MaterialSpec,
@@ -41,8 +41,8 @@ pub use sensors::{
     SensorSpec,
 };
 pub use shard::{
-    fnv1a_hex, merge_named_shards, merge_shards, MergeError, ShardFile, ShardJob, MAX_SHARD_BYTES,
-    SHARD_FORMAT,
+    fnv1a_hex, merge_named_shards, merge_shards, run_shard, MergeError, ShardFile, ShardJob,
+    MAX_SHARD_BYTES, SHARD_FORMAT,
 };
 pub use spec::{Budget, Case, Expected, GivenValues, Suite};
 

@@ -5,8 +5,7 @@
 //! [`super::merge_shards`], which drives the same engine over the recorded batches.
 
 use super::resolve::{ResolvedCase, ResolvedSuite};
-use super::shard::{ShardFile, ShardJob};
-use crate::estimators::{Applicability, BatchRecord};
+use crate::estimators::Applicability;
 use crate::gate::{apply_family, CaseOutcome, FamilyStatement, JobLabels, RunFamily};
 use crate::runner::{seed, Shard};
 use crate::study::{drive, Job, JobPlan, Live, Source, Stopped, StudyError};
@@ -243,64 +242,6 @@ pub fn run_suite(
     run.conclude(options.family.or(suite.suite.family))?;
     run.seconds = start.elapsed().as_secs_f64();
     Ok(run)
-}
-
-/// Runs shard `shard` of every job: its range of each replica's batches, up to the cap.
-pub fn run_shard(
-    suite: &ResolvedSuite,
-    shard: Shard,
-    options: &RunOptions,
-    observer: &dyn Observer,
-) -> Result<ShardFile, SuiteRunError> {
-    if let Some(c) = suite.cases.iter().find(|c| !c.budget().reproducible()) {
-        return Err(SuiteRunError::WallTimeShard {
-            case: c.spec.name.clone(),
-        });
-    }
-    let start = Instant::now();
-    let mut file = ShardFile::new(suite, options.seed, shard);
-    let stop = || options.stop.load(Ordering::Relaxed);
-    let sampled = |n| observer.sampled(n);
-    for sj in jobs(suite, options.seed) {
-        if !sj.applicability.applies() {
-            continue;
-        }
-        let job = sj.job();
-        let plan = job.plan()?;
-        let range = plan
-            .replica(0)
-            .shard_batches(shard)
-            .map_err(StudyError::from)?;
-        observer.job_started(
-            &sj.name,
-            (plan.samples_in(range.end) - plan.samples_in(range.start)) * plan.replicas as u64,
-        );
-        let job_start = Instant::now();
-        let mut replicas: Vec<Vec<BatchRecord>> = vec![Vec::new(); plan.replicas as usize];
-        let mut source = Live {
-            stop: &stop,
-            sampled: &sampled,
-            ..Live::new(&job)
-        };
-        let complete = source.round(&plan, range.start, range.end, &mut |r, rec| {
-            replicas[r as usize].push(rec);
-            Ok(())
-        })?;
-        if !complete {
-            file.partial = true;
-            break;
-        }
-        file.jobs.push(ShardJob {
-            case: sj.key.case,
-            sensor: sj.key.sensor,
-            estimator: sj.key.estimator,
-            name: sj.name.clone(),
-            seconds: job_start.elapsed().as_secs_f64(),
-            replicas,
-        });
-    }
-    file.seconds = start.elapsed().as_secs_f64();
-    Ok(file)
 }
 
 /// The samples a run (or one shard of it) takes at most: its progress bar's length. A

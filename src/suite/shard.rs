@@ -4,12 +4,15 @@
 
 use super::error::SuiteError;
 use super::resolve::ResolvedSuite;
-use super::run::{jobs, SuiteRun};
+use super::run::{jobs, Observer, RunOptions, SuiteRun, SuiteRunError};
 use crate::estimators::{Applicability, BatchRecord};
 use crate::runner::{RunError, Shard};
+use crate::study::{Live, Source};
 use crate::study::{Recorded, StudyError};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
+use std::sync::atomic::Ordering;
+use std::time::Instant;
 use thiserror::Error;
 
 /// The format tag of a shard file (2: with digests).
@@ -394,4 +397,62 @@ pub fn merge_named_shards(
             source,
         })?;
     Ok((suite, run))
+}
+
+/// Runs shard `shard` of every job: its range of each replica's batches, up to the cap.
+pub fn run_shard(
+    suite: &ResolvedSuite,
+    shard: Shard,
+    options: &RunOptions,
+    observer: &dyn Observer,
+) -> Result<ShardFile, SuiteRunError> {
+    if let Some(c) = suite.cases.iter().find(|c| !c.budget().reproducible()) {
+        return Err(SuiteRunError::WallTimeShard {
+            case: c.spec.name.clone(),
+        });
+    }
+    let start = Instant::now();
+    let mut file = ShardFile::new(suite, options.seed, shard);
+    let stop = || options.stop.load(Ordering::Relaxed);
+    let sampled = |n| observer.sampled(n);
+    for sj in jobs(suite, options.seed) {
+        if !sj.applicability.applies() {
+            continue;
+        }
+        let job = sj.job();
+        let plan = job.plan()?;
+        let range = plan
+            .replica(0)
+            .shard_batches(shard)
+            .map_err(StudyError::from)?;
+        observer.job_started(
+            &sj.name,
+            (plan.samples_in(range.end) - plan.samples_in(range.start)) * plan.replicas as u64,
+        );
+        let job_start = Instant::now();
+        let mut replicas: Vec<Vec<BatchRecord>> = vec![Vec::new(); plan.replicas as usize];
+        let mut source = Live {
+            stop: &stop,
+            sampled: &sampled,
+            ..Live::new(&job)
+        };
+        let complete = source.round(&plan, range.start, range.end, &mut |r, rec| {
+            replicas[r as usize].push(rec);
+            Ok(())
+        })?;
+        if !complete {
+            file.partial = true;
+            break;
+        }
+        file.jobs.push(ShardJob {
+            case: sj.key.case,
+            sensor: sj.key.sensor,
+            estimator: sj.key.estimator,
+            name: sj.name.clone(),
+            seconds: job_start.elapsed().as_secs_f64(),
+            replicas,
+        });
+    }
+    file.seconds = start.elapsed().as_secs_f64();
+    Ok(file)
 }
