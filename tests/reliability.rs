@@ -12,7 +12,7 @@ use std::time::{Duration, Instant};
 /// The tiny suite with a wall-time budget of `seconds` for its first case.
 fn timed(seconds: u32) -> String {
     TINY.replace(
-        "{\"samples\": 6000}",
+        "{\"samples\": 24000}",
         &format!("{{\"wall_time\": {{\"seconds\": {seconds}, \"max_samples\": 100000000000}}}}"),
     )
     .replace("\"batch_size\": 128", "\"batch_size\": 4096")
@@ -280,7 +280,7 @@ fn a_shard_whose_batches_cannot_fit_in_memory_is_refused_before_sampling() {
     file(
         &dir,
         "huge.json",
-        &TINY.replace("{\"samples\": 6000}", "{\"samples\": 1000000000000000}"),
+        &TINY.replace("{\"samples\": 24000}", "{\"samples\": 1000000000000000}"),
     );
     let o = furnace(&dir, &["run", "huge.json", "--shard", "0/2"]);
     no_panic(&o);
@@ -297,7 +297,7 @@ fn a_shard_whose_batches_cannot_fit_in_memory_is_refused_before_sampling() {
         &dir,
         "bs1.json",
         &TINY
-            .replace("{\"samples\": 6000}", "{\"samples\": 2000000}")
+            .replace("{\"samples\": 24000}", "{\"samples\": 2000000}")
             .replace("\"batch_size\": 128", "\"batch_size\": 1"),
     );
     let o = furnace(&dir, &["run", "bs1.json", "--shard", "0/1"]);
@@ -321,7 +321,8 @@ fn sensitivity() -> furnace::gate::Sensitivity {
 #[test]
 fn values_near_the_largest_double_do_not_pass_a_wrong_expected_value() {
     let dir = scratch("overflow");
-    let text = "1e308\n1.7e308\n1.5e308\n".repeat(10);
+    // 300 values: enough for the normality rule at this skewness (it asks for 103).
+    let text = "1e308\n1.7e308\n1.5e308\n".repeat(100);
     let v = values_file(&dir, "big.txt", &text);
     let r = furnace::suite::check_external(&v, -5.0, 1e-4, &sensitivity()).unwrap();
     let t = &r.tests[0];
@@ -331,7 +332,7 @@ fn values_near_the_largest_double_do_not_pass_a_wrong_expected_value() {
     assert!(r.p_value < 1e-10, "{r}");
     assert!((t.estimate - 1.4e308).abs() < 1e294, "{t:?}");
     // The same numbers scaled to 1 give the same test.
-    let small = values_file(&dir, "small.txt", &"1\n1.7\n1.5\n".repeat(10));
+    let small = values_file(&dir, "small.txt", &"1\n1.7\n1.5\n".repeat(100));
     let s = furnace::suite::check_external(&small, -5e-308, 1e-4, &sensitivity()).unwrap();
     assert_eq!(s.verdict, r.verdict);
     assert!((s.tests[0].statistic / t.statistic - 1.0).abs() < 1e-12);
@@ -390,12 +391,12 @@ fn check_prints_no_p_value_of_1_for_a_non_finite_failure_and_no_300_digit_number
         "{out}"
     );
 
-    file(&dir, "big.txt", &"1e308\n1.7e308\n1.5e308\n".repeat(10));
+    file(&dir, "big.txt", &"1e308\n1.7e308\n1.5e308\n".repeat(100));
     let o = furnace(&dir, &["check", "--expected", "-5", "big.txt"]);
     let out = stdout(&o);
     assert_eq!(o.status.code(), Some(1), "{out}");
     assert!(
-        out.contains("estimate: 1.3999999999999999e308 ± 5.4"),
+        out.contains("estimate: 1.3999999999999999e308 ± 1.7"),
         "{out}"
     );
     assert!(out.contains("the values × 2^-1023"), "{out}");
