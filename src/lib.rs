@@ -18,7 +18,7 @@
 //! use furnace::scene::{bsdf::Transport, named::{furnace_sphere, AnalyticScene}, Scene};
 //! use furnace::sensors::{RadianceMeter, Sensor};
 //! use glam::{DVec2, DVec3};
-//! use rand::Rng;
+//! use rand::{Rng, RngExt};
 //!
 //! /// My path tracer: BSDF sampling, roulette with survival 0.8 from the second bounce.
 //! struct Mine;

@@ -3,7 +3,7 @@
 
 use furnace::runner::{batch_rng, merge_batches, run, run_shard, Plan, RunError, Shard};
 use furnace::stats::Accumulator;
-use rand::Rng;
+use rand::RngExt;
 use rand_pcg::Pcg64;
 
 /// A sample with a heavy-ish tail, so that rounding differences would show in M2.

@@ -7,7 +7,7 @@ use crate::scene::bsdf::{Bsdf, Transport};
 use crate::space::sample::sample_cosine_hemisphere;
 use crate::stats::{welch_t_test, Accumulator, WelchResult};
 use glam::{DVec2, DVec3};
-use rand::{Rng, SeedableRng};
+use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64;
 use std::f64::consts::PI;
 

@@ -8,7 +8,7 @@ use super::{relative_difference, Check, CheckKind, Domain, Verdict};
 use crate::space::sample::Warp;
 use crate::stats::{chi2_sf, chi2_test, Chi2Config, Chi2Error, Chi2Report};
 use glam::{DVec2, DVec3};
-use rand::{Rng, SeedableRng};
+use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64;
 
 /// `n` uniform points of `[0, 1)²` from the stream `seed`.

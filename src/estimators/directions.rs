@@ -93,7 +93,7 @@ mod tests {
     //! `K 1` for radiance). Leg 3 at |z| < 4.5 with 20 000 samples, fixed seed.
     use super::*;
     use crate::scene::bsdf::{Lambertian, OutgoingLobe, ShadingNormalLambertian};
-    use rand::{Rng, SeedableRng};
+    use rand::{RngExt, SeedableRng};
     use rand_pcg::Pcg64;
     use std::f64::consts::PI;
 

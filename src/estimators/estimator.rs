@@ -6,7 +6,7 @@ use super::planted::PlantedBug;
 use super::splats::Splats;
 use crate::scene::Scene;
 use crate::sensors::Sensor;
-use rand::Rng;
+use rand::{Rng, RngExt};
 use rand_pcg::Pcg64;
 use serde::Serialize;
 

@@ -22,7 +22,7 @@ use crate::scene::{Scene, SurfacePoint};
 use crate::sensors::{Connection, Sensor};
 use crate::space::Ray;
 use glam::{DVec2, DVec3};
-use rand::Rng;
+use rand::RngExt;
 use rand_pcg::Pcg64;
 
 /// A particle tracer; see the module docs.

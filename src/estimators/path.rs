@@ -16,7 +16,7 @@ use crate::scene::bsdf::Transport;
 use crate::scene::{Scene, SurfacePoint};
 use crate::sensors::{Sensor, SensorRay};
 use glam::{DVec2, DVec3};
-use rand::Rng;
+use rand::RngExt;
 use rand_pcg::Pcg64;
 
 /// A path tracer; see the module docs. Build one with [`PathTracer::new`] and the

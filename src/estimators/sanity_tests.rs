@@ -8,6 +8,7 @@ use crate::scene::named::{furnace_sphere, AnalyticScene, PlaneUnderDisk};
 use crate::scene::PrimitiveId;
 use crate::sensors::{DiskRegion, IrradianceMeter, RadianceMeter};
 use glam::DVec3;
+use rand::RngExt;
 
 const Z: f64 = 4.5;
 
@@ -289,16 +290,16 @@ fn an_external_estimator_is_a_few_lines() {
 }
 
 /// `sample_measurement` takes any generator, sized or not (`R: Rng + ?Sized`, as
-/// `rand::distr::Distribution` does): through `&mut dyn RngCore` the same stream gives
+/// `rand::distr::Distribution` does): through `&mut dyn Rng` the same stream gives
 /// the same samples, bit for bit, as through the concrete `Pcg64`.
 #[test]
 fn a_measurement_estimator_takes_any_generator() {
-    use rand::{RngCore, SeedableRng};
+    use rand::{Rng, SeedableRng};
     let f = furnace_sphere(1.0, 1.0, 0.6).unwrap();
     let meter = RadianceMeter::new(DVec3::new(0.2, -0.1, 0.3), DVec3::Z).unwrap();
     let mut concrete = rand_pcg::Pcg64::seed_from_u64(9);
     let mut inner = rand_pcg::Pcg64::seed_from_u64(9);
-    let erased: &mut dyn RngCore = &mut inner;
+    let erased: &mut dyn Rng = &mut inner;
     let a: Vec<f64> = (0..200)
         .map(|_| LectureV01.sample_measurement(f.scene(), &meter, 0, &mut concrete))
         .collect();

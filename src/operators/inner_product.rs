@@ -8,7 +8,7 @@ use crate::scene::{Scene, SurfacePoint};
 use crate::space::sample::sample_cosine_hemisphere;
 use crate::stats::Accumulator;
 use glam::{DVec2, DVec3};
-use rand::{Rng, SeedableRng};
+use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64;
 use std::f64::consts::PI;
 

@@ -6,7 +6,7 @@ use super::RayEstimator;
 use crate::scene::bsdf::Transport;
 use crate::scene::{Scene, SurfacePoint};
 use glam::{DVec2, DVec3};
-use rand::Rng;
+use rand::RngExt;
 use rand_pcg::Pcg64;
 
 /// `K h` (`mode = Radiance`) or `K* h` (`mode = Importance`).

@@ -65,7 +65,7 @@ pub fn batch_rng(seed: u64, batch: u64) -> Pcg64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use rand::RngCore;
+    use rand::Rng;
 
     /// Golden values: these outputs must never change (shards written by one build are
     /// merged by another, and reports are compared across commits by seed).

@@ -359,7 +359,7 @@ impl fmt::Display for Chi2Report {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use rand::{Rng, SeedableRng};
+    use rand::{RngExt, SeedableRng};
 
     const UNIT: Chi2Domain = Chi2Domain {
         x: [0.0, 1.0],

@@ -71,7 +71,7 @@ pub fn johnson_t_test(
 mod tests {
     use super::*;
     use crate::stats::dist::student_t_isf;
-    use rand::{Rng, SeedableRng};
+    use rand::{RngExt, SeedableRng};
 
     #[test]
     fn hand_computed() {

@@ -221,7 +221,7 @@ pub fn kolmogorov_sf(n: usize, d: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use rand::{Rng, SeedableRng};
+    use rand::{RngExt, SeedableRng};
 
     #[test]
     fn uniform_data_passes_skewed_fails() {

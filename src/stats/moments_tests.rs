@@ -2,7 +2,7 @@
 //! that adding them left the original count, mean, M2, min and max bit-identical.
 
 use super::accumulator::Accumulator;
-use rand::{Rng, SeedableRng};
+use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64;
 
 /// The accumulator as it was before M3, M4 and the non-zero count (Welford push, Chan et

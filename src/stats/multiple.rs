@@ -289,7 +289,7 @@ mod tests {
     /// uncorrected one at ≈ 1 − 0.95¹⁴⁴.
     #[test]
     fn suite_family_wise_rate_holds() {
-        use rand::{Rng, SeedableRng};
+        use rand::{RngExt, SeedableRng};
         let (runs, alpha) = (2000u64, 0.05);
         let mut rng = rand_pcg::Pcg64::seed_from_u64(144);
         let mut fails = [0u64; 3];

@@ -6,7 +6,7 @@ use super::dist::normal_isf;
 use super::normality::{pooled_skewness, CannotJudge, Judgeable, NormalityRule, Thresholds};
 use super::one_sample::{equal_to_rounding, one_sample_t_test};
 use super::student_t::student_t_isf;
-use rand::{Rng, SeedableRng};
+use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64;
 
 #[test]

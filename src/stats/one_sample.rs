@@ -165,7 +165,7 @@ impl fmt::Display for OneSampleResult {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use rand::{Rng, SeedableRng};
+    use rand::{RngExt, SeedableRng};
 
     fn uniform_samples(n: usize, seed: u64) -> Accumulator {
         let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);

@@ -3,7 +3,7 @@
 use super::accumulator::Accumulator;
 use super::binomial::clopper_pearson;
 use super::replicas::replica_variances_agree;
-use rand::{Rng, SeedableRng};
+use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64;
 
 #[test]

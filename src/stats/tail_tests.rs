@@ -2,7 +2,7 @@
 //! implementation, the reasons for no fit, and the calibration of the heavy-tail flag.
 
 use super::tail::{zhang_stephens, NoTailFit, TailSketch, DEEP_TAIL_LEN, HEAVY_TAIL_K};
-use rand::{Rng, SeedableRng};
+use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64;
 
 /// Exceedances from numpy (`default_rng(1)`, Pareto a = 1.5 minus 1, rounded to 1e-6).

@@ -154,7 +154,7 @@ impl fmt::Display for WelchResult {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use rand::{Rng, SeedableRng};
+    use rand::{RngExt, SeedableRng};
 
     #[test]
     fn same_mean_passes_different_fails() {

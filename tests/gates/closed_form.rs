@@ -19,7 +19,7 @@ use furnace::scene::named::{AnalyticScene, PlaneUnderDisk};
 use furnace::scene::{Scene, SurfacePoint};
 use furnace::sensors::{PinholeCamera, Sensor};
 use glam::{DVec2, DVec3};
-use rand::Rng;
+use rand::{Rng, RngExt};
 
 /// The renderer author's direct-lighting integrator.
 struct MyDirectLighting {

@@ -14,7 +14,7 @@ use furnace::scene::bsdf::Transport;
 use furnace::scene::Scene;
 use furnace::sensors::Sensor;
 use glam::DVec2;
-use rand::Rng;
+use rand::{Rng, RngExt};
 
 /// The renderer author's path tracer.
 struct MyPathTracer {
