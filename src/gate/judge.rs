@@ -141,12 +141,16 @@ pub fn power_statement(
     })
 }
 
+/// Values whose reasons [`Unjudged`] spells out (the rest are counted, their reason left
+/// empty).
+pub const REASONS_KEPT: usize = 16;
+
 /// Why one value cannot be judged by the t test.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Unjudged {
     /// The value (measurement-major, as in [`Estimate::values`]).
     pub index: usize,
-    /// In words, with what would settle it.
+    /// In words, with what would settle it (empty past the first [`REASONS_KEPT`]).
     pub reason: String,
     /// For a shape the normal approximation cannot yet reach (skewness, few
     /// contributions, a heavy tail): the sign of the skewness, whose side of the
@@ -444,6 +448,12 @@ fn unjudged_values(est: &Estimate, alpha: f64) -> Result<Vec<Unjudged>, GateErro
             (u, _) => u,
         };
         if let Some((reason, skew_sign)) = unjudged {
+            // Reasons in words for the first few (a camera may have a million values).
+            let reason = if out.len() < REASONS_KEPT {
+                reason
+            } else {
+                String::new()
+            };
             out.push(Unjudged {
                 index: i,
                 reason,

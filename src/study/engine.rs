@@ -85,12 +85,12 @@ impl<'a> Live<'a> {
         }
     }
 
-    /// Batches sampled at once: as many as [`IN_FLIGHT_BYTES`] allows, at least two per
+    /// Batches sampled at once: as many as [`IN_FLIGHT_BYTES`] allows, at least one per
     /// thread and at most [`runner::BATCHES_IN_FLIGHT`].
     fn group(&self) -> usize {
         let cells = self.sensor.measurements() * self.estimator.terms().max(1);
         let bytes = (cells * std::mem::size_of::<Accumulator>()).max(1);
-        (IN_FLIGHT_BYTES / bytes).clamp(2 * rayon::current_num_threads(), runner::BATCHES_IN_FLIGHT)
+        (IN_FLIGHT_BYTES / bytes).clamp(rayon::current_num_threads(), runner::BATCHES_IN_FLIGHT)
     }
 }
 
