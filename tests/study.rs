@@ -259,3 +259,71 @@ fn a_run_level_correction_holds_the_runs_false_alarm_rate() {
     assert_eq!(planted.verdict, Verdict::Fail, "{:?}", planted.reason);
     assert_eq!(held.family.family_wise, 1e-4);
 }
+
+/// A correct particle tracer on an irradiance meter of radius 1e-5 under a disk light: no
+/// particle lands in 20 000 samples. It used to be "0 ± 0, zero-variance estimator …
+/// FAIL"; it cannot be judged, so it is inconclusive and says why.
+#[test]
+fn a_meter_nobody_hits_is_inconclusive_not_biased() {
+    let suite = |radius: f64, estimators: &str| {
+        format!(
+            r#"{{"name": "tiny-meter", "cases": [{{
+              "name": "tiny meter",
+              "scene": {{"plane_under_disk": {{"radius": 0.5, "height": 1.5, "le": 2.0, "albedo": 0.7}}}},
+              "sensors": [{{"irradiance_meter": {{"primitive": 0, "region": {{"disk": {{"center": [0.3, 0.1, 0], "normal": [0, 0, 1], "radius": {radius}}}}}}}}}],
+              "estimators": [{estimators}],
+              "budget": {{"samples": 20000}},
+              "alpha": 1e-4,
+              "sensitivity": {{"relative_bias": 0.5}}
+            }}]}}"#
+        )
+    };
+    let stop = AtomicBool::new(false);
+    let options = RunOptions {
+        seed: 1,
+        stop: &stop,
+        family: None,
+    };
+    let tiny =
+        ResolvedSuite::from_text(suite(1e-5, r#""particle_bsdf""#), Path::new("t.json")).unwrap();
+    let run = run_suite(&tiny, &options, &Quiet).unwrap();
+    let o = &run.outcomes[0];
+    assert_eq!(o.estimate, Some(0.0), "no particle lands: {o:?}");
+    assert_eq!(o.verdict, Verdict::Inconclusive, "{:?}", o.reason);
+    let reason = o.reason.as_deref().unwrap();
+    assert!(
+        reason.contains("0 of 20000 samples contributed"),
+        "{reason}"
+    );
+}
+
+/// A sensor whose expected value is 0 (a meter outside the collimated beam's footprint,
+/// which nothing lights) cannot see a multiplicative bias: inconclusive, saying so, never
+/// a pass.
+#[test]
+fn an_expected_value_of_zero_is_inconclusive() {
+    let text = r#"{"name": "dark", "cases": [{
+      "name": "outside the beam",
+      "scene": {"plane_under_beam": {}},
+      "sensors": [{"irradiance_meter": {"primitive": 0, "region": {"disk": {"center": [40, 40, 0], "normal": [0, 0, 1], "radius": 0.5}}}}],
+      "estimators": ["path_nee"],
+      "budget": {"samples": 20000},
+      "alpha": 1e-4
+    }]}"#;
+    let suite = ResolvedSuite::from_text(text.into(), Path::new("dark.json")).unwrap();
+    assert_eq!(suite.cases[0].sensors[0].expected, [0.0]);
+    let stop = AtomicBool::new(false);
+    let options = RunOptions {
+        seed: 1,
+        stop: &stop,
+        family: None,
+    };
+    let run = run_suite(&suite, &options, &Quiet).unwrap();
+    let o = &run.outcomes[0];
+    assert_eq!(o.verdict, Verdict::Inconclusive, "{:?}", o.reason);
+    assert!(
+        o.reason.as_deref().unwrap().contains("cannot detect"),
+        "{:?}",
+        o.reason
+    );
+}

@@ -295,6 +295,11 @@ pub fn judge(
                 tests[worst]
             )),
         )
+    } else if power.achieved.is_none() {
+        (
+            Verdict::Inconclusive,
+            Some("every expected value is 0: a multiplicative bias of any size leaves them 0, so this test cannot detect one (measure something the estimator can see)".into()),
+        )
     } else if let Some(first) = unjudged.first() {
         (
             Verdict::Inconclusive,
@@ -305,11 +310,6 @@ pub fn judge(
                 name(first.index),
                 first.reason
             )),
-        )
-    } else if power.achieved.is_none() {
-        (
-            Verdict::Inconclusive,
-            Some("every expected value is 0: a multiplicative bias of any size leaves them 0, so this test cannot detect one (measure something the estimator can see)".into()),
         )
     } else if !power.sufficient() {
         let needed = power.needed_samples.map_or("more samples".into(), |n| {

@@ -21,11 +21,17 @@ impl AxisAlignedBox {
         check::positive("box size x", size.x)?;
         check::positive("box size y", size.y)?;
         check::positive("box size z", size.z)?;
-        Ok(Self {
+        let b = Self {
             min,
             max,
             orientation,
-        })
+        };
+        // Every face must be a parallelogram of finite area (a side of 1e308 overflows it).
+        check::positive("box face area x·y", size.x * size.y)?;
+        check::positive("box face area y·z", size.y * size.z)?;
+        check::positive("box face area x·z", size.x * size.z)?;
+        b.try_faces()?;
+        Ok(b)
     }
 
     pub fn min(&self) -> DVec3 {
@@ -43,26 +49,31 @@ impl AxisAlignedBox {
 
     /// The faces `−x, +x, −y, +y, −z, +z`, each with the box's orientation.
     pub fn faces(&self) -> [Parallelogram; 6] {
+        self.try_faces()
+            .expect("the faces were checked when the box was made")
+    }
+
+    fn try_faces(&self) -> SceneResult<[Parallelogram; 6]> {
         let s = self.size();
         let (ex, ey, ez) = (DVec3::X * s.x, DVec3::Y * s.y, DVec3::Z * s.z);
         let (lo, hi) = (self.min, self.max);
         let sign = self.orientation.sign();
         let face = |corner: DVec3, a: DVec3, b: DVec3, outward: DVec3| {
-            let f = Parallelogram::new(corner, a, b).expect("faces of a valid box are valid");
-            if f.normal().dot(outward) * sign > 0.0 {
+            let f = Parallelogram::new(corner, a, b)?;
+            Ok(if f.normal().dot(outward) * sign > 0.0 {
                 f
             } else {
                 f.flipped()
-            }
+            })
         };
-        [
-            face(lo, ey, ez, -DVec3::X),
-            face(hi, -ey, -ez, DVec3::X),
-            face(lo, ex, ez, -DVec3::Y),
-            face(hi, -ex, -ez, DVec3::Y),
-            face(lo, ex, ey, -DVec3::Z),
-            face(hi, -ex, -ey, DVec3::Z),
-        ]
+        Ok([
+            face(lo, ey, ez, -DVec3::X)?,
+            face(hi, -ey, -ez, DVec3::X)?,
+            face(lo, ex, ez, -DVec3::Y)?,
+            face(hi, -ex, -ez, DVec3::Y)?,
+            face(lo, ex, ey, -DVec3::Z)?,
+            face(hi, -ex, -ey, DVec3::Z)?,
+        ])
     }
 }
 
@@ -87,5 +98,13 @@ mod tests {
         let e = AxisAlignedBox::new(DVec3::ZERO, DVec3::new(1.0, 0.0, 1.0), Orientation::Inward)
             .unwrap_err();
         assert_eq!(e.to_string(), "box size y = 0 is outside (0, ∞)");
+        // A side whose face area overflows is refused, not a panic (found by the suite fuzz).
+        let e = AxisAlignedBox::new(
+            DVec3::ZERO,
+            DVec3::new(1e308, 2.0, 0.5),
+            Orientation::Inward,
+        )
+        .unwrap_err();
+        assert_eq!(e.to_string(), "box face area x·y = inf is outside (0, ∞)");
     }
 }
