@@ -203,10 +203,10 @@ pub fn robust_t(per_value_alpha: f64) -> f64 {
 /// Tests a finished estimate against `expected` at family-wise level `alpha`, stating
 /// the power against `sensitivity`.
 ///
-/// Each value is first asked whether the t test may judge it ([`NormalityRule`] at the
+/// Each value is first asked whether the t test may judge it ([`NormalityRule`](crate::stats::NormalityRule) at the
 /// per-value level `α/m`: enough samples for its skewness — the larger of its own and
 /// its sensor's pooled skewness —, enough non-zero contributions, a zero variance that is
-/// evidence rather than luck) and whether its tail is heavy ([`TailSketch::diagnose`]:
+/// evidence rather than luck) and whether its tail is heavy ([`TailSketch::diagnose`](crate::stats::TailSketch::diagnose):
 /// infinite variance makes the interval invalid).
 ///
 /// Fail: non-finite samples, contributions to values that do not exist, or a value

@@ -4,7 +4,9 @@
 //! stream of its own ([`crate::runner::seed::pilot`]): the count at which the one-sample
 //! test at level `α/m` per measurement (Bonferroni over the `m` measurements, a
 //! conservative stand-in for Holm) rejects a relative bias `b` with power `P`,
-//! `N = ((z₁₋α/2m + z_P) σ / (b |I|))²` ([`crate::stats::samples_to_detect`]).
+//! `N = ((z₁₋α/2m + z_P) σ / (b |I|))²` ([`crate::stats::samples_to_detect`]), for σ 10 %
+//! above the pilot's ([`PILOT_MARGIN`]), and at least what the verdict's normality rule
+//! needs for the pilot's skewness and share of non-zero samples.
 
 use crate::estimators::{estimate, Estimator};
 use crate::runner::{seed, Plan};
@@ -168,7 +170,7 @@ pub fn plan_bias(
     })
 }
 
-/// The samples at which the verdict's normality rule ([`NormalityRule`]) lets the t test
+/// The samples at which the verdict's normality rule ([`NormalityRule`](crate::stats::NormalityRule)) lets the t test
 /// judge every value, from the pilot: enough for its skewness (measured on the pilot, times
 /// [`PILOT_MARGIN`]², since a pilot that missed rare large values underestimates it) and
 /// enough non-zero contributions for the pilot's fraction of them. A value of zero
