@@ -95,10 +95,6 @@ fn out_problems_are_found_before_any_sampling() {
         ("a-file", "is a file, not a folder"),
         ("/proc/self/furnace-out", "cannot"),
         (long.as_str(), "cannot"),
-        (
-            "mine",
-            "\"notes.txt\", which is not part of a furnace report",
-        ),
     ] {
         let t = Instant::now();
         let o = furnace(&dir, &["run", "slow.json", "--out", out]);
@@ -882,4 +878,37 @@ proptest! {
             let _ = furnace::suite::merge_named_shards(vec![("shard.json".into(), f)], None);
         }
     }
+}
+
+/// A log redirected into the output folder (`furnace run … --out DIR > DIR/log`) is not a
+/// report file: it is carried over, never removed, and the report is written beside it.
+#[test]
+fn other_files_in_the_output_folder_are_carried_over() {
+    let dir = scratch("carry");
+    file(&dir, "tiny.json", TINY);
+    std::fs::create_dir_all(dir.join("out")).unwrap();
+    file(&dir.join("out"), "log", "my log");
+    let o = furnace(&dir, &["run", "tiny.json", "--out", "out"]);
+    no_panic(&o);
+    assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
+    assert_eq!(
+        std::fs::read_to_string(dir.join("out/log")).unwrap(),
+        "my log"
+    );
+    assert!(dir.join("out/report.json").is_file());
+    // The home folder is not a report's, whatever it holds.
+    let home = std::fs::canonicalize(&dir).unwrap();
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_furnace"))
+        .args(["run", "tiny.json", "--out"])
+        .arg(&home)
+        .env("HOME", &home)
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("the root or the home folder"),
+        "{}",
+        stderr(&o)
+    );
 }

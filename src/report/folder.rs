@@ -4,7 +4,7 @@
 //! lock (a sibling file `.<folder>.lock` holding the owner's pid, so that a second run
 //! into the same folder is refused naming the first), and checks everything that would
 //! make the write fail later (a file where the folder should be, a folder that cannot be
-//! written, a name too long, files that are not a report's) — before any sampling.
+//! written, a name too long, the home folder or the root) — before any sampling.
 //!
 //! A report is then [`committed`](OutputFolder::commit) as one transaction: every file is
 //! written into a fresh sibling folder with a random name (created exclusively, so a link
@@ -34,7 +34,7 @@ pub enum OutputError {
     IsFile(PathBuf),
     #[error("--out {}: is a symbolic link; give the folder it points to", .0.display())]
     Symlink(PathBuf),
-    #[error("--out {}: holds {entry:?}, which is not part of a furnace report; give a new or empty folder, or one a previous report was written to", .dir.display())]
+    #[error("--out {}: {entry}: give a folder of its own for the report, such as reports/mine", .dir.display())]
     Foreign { dir: PathBuf, entry: String },
     #[error("--out {}: another furnace process{} is writing into it (its lock is {}); wait for it to finish or give another --out", .dir.display(), .pid.map(|p| format!(" (pid {p})")).unwrap_or_default(), .lock.display())]
     Locked {
@@ -137,20 +137,17 @@ impl OutputFolder {
         }
         std::fs::create_dir_all(dir).map_err(io("create it"))?;
         if report {
-            for e in std::fs::read_dir(dir).map_err(io("list it"))? {
-                let e = e.map_err(io("list it"))?;
-                let n = e.file_name().to_string_lossy().into_owned();
-                let kind = e.file_type().map_err(io("list it"))?;
-                // Folders and hidden files (`.gitkeep`, sibling shards' locks) are
-                // carried over by a commit; report files are replaced.
-                let allowed = kind.is_dir() || is_report_file(&n) || n.starts_with('.');
-                if !allowed {
-                    return Err(OutputError::Foreign {
-                        dir: dir.to_owned(),
-                        entry: n,
-                    });
-                }
+            let canonical = std::fs::canonicalize(dir).map_err(io("resolve it"))?;
+            let home = std::env::var_os("HOME").and_then(|h| std::fs::canonicalize(h).ok());
+            if canonical == Path::new("/") || home.is_some_and(|h| h == canonical) {
+                return Err(OutputError::Foreign {
+                    dir: dir.to_owned(),
+                    entry: "(it is the root or the home folder)".into(),
+                });
             }
+            // Everything but the report files (folders, hidden files, a log the user
+            // redirected there) is carried over by a commit, never removed; report files
+            // are replaced.
             // The commit writes a sibling folder and renames: try both now.
             let probe = folder.temp_dir("new-").map_err(io("write beside it"))?;
             drop(probe);
