@@ -210,7 +210,9 @@ pub fn robust_t(per_value_alpha: f64) -> f64 {
 /// infinite variance makes the interval invalid).
 ///
 /// Fail: non-finite samples, contributions to values that do not exist, or a value
-/// rejected (Holm) that can be judged, or that cannot but lies beyond [`robust_t`].
+/// rejected (Holm) that can be judged, or that cannot but whose rejection stands
+/// ([`Unjudged::rejection_stands`]: on the light side of its skewness, or beyond
+/// [`robust_t`]).
 /// Inconclusive: no value rejected, but some value cannot be judged, the test lacked the
 /// power asked for, or no value could see a multiplicative bias (every expected value
 /// 0). Pass: none of these.
@@ -243,7 +245,14 @@ pub fn judge(
     let (family_p, rejected) = holm_family(&p, alpha)?;
     let power = power_statement(&est, expected, alpha, sensitivity)?;
     let unjudged = unjudged_values(&est, alpha)?;
-    let is_unjudged = |i: usize| unjudged.iter().find(|u| u.index == i);
+    // `unjudged` is in value order: a binary search, not a scan per rejection (a camera
+    // can have a million of each).
+    let is_unjudged = |i: usize| {
+        unjudged
+            .binary_search_by_key(&i, |u| u.index)
+            .ok()
+            .map(|k| &unjudged[k])
+    };
     let per_value = alpha / expected.len().max(1) as f64;
     // Rejections that stand: judged ones, and unjudged ones beyond the robust bound.
     let standing: Vec<usize> = rejected
