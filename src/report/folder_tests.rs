@@ -140,8 +140,10 @@ fn bad_output_folders_are_refused_with_the_reason() {
     let mine = root.join("home");
     std::fs::create_dir_all(&mine).unwrap();
     std::fs::write(mine.join("thesis.tex"), "x").unwrap();
-    let e = OutputFolder::claim(&mine, true).unwrap_err();
-    assert!(e.to_string().contains("\"thesis.tex\""), "{e}");
+    // Other files are no reason to refuse: a commit carries them over (see
+    // `a_commit_replaces_the_whole_report_and_carries_over_folders`).
+    drop(OutputFolder::claim(&mine, true).unwrap());
+    assert!(mine.join("thesis.tex").is_file());
 
     let link = root.join("link");
     std::os::unix::fs::symlink(&mine, &link).unwrap();
