@@ -11,8 +11,8 @@
 use super::{holm_family, misplaced_reason, GateError, GateReport, Verdict};
 use crate::estimators::Estimate;
 use crate::stats::{
-    normal_isf, one_sample_t_test, pooled_skewness, power, CannotJudge, Judgeable, NormalityRule,
-    StatsError, ROUNDING_TOLERANCE,
+    detectable_shift, one_sample_t_test, pooled_skewness, power, CannotJudge, Judgeable,
+    NormalityRule, ROUNDING_TOLERANCE,
 };
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
@@ -94,8 +94,8 @@ pub fn power_statement(
 ) -> Result<PowerStatement, GateError> {
     let m = expected.len().max(1);
     let per_value = alpha / m as f64;
-    let z = normal_isf(0.5 * per_value).map_err(StatsError::from)?
-        + normal_isf(1.0 - sensitivity.power).map_err(StatsError::from)?;
+    // The shift (in standard errors) rejected with the requested power, both tails.
+    let z = detectable_shift(per_value, sensitivity.power)?;
     let mut worst: Option<f64> = None;
     let mut zero_expected = 0;
     for (acc, &e) in est.values.iter().zip(expected) {
