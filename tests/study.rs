@@ -3,9 +3,20 @@
 //! planned for; a run and a merge of its shards are one engine.
 
 use furnace::gate::Verdict;
-use furnace::suite::{run_suite, Quiet, ResolvedSuite, RunOptions};
+use furnace::suite::{run_suite, Quiet, ResolvedSuite, RunOptions, SuiteRun};
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
+
+/// Runs a resolved suite with run seed `seed` and an optional run-level correction.
+fn run(suite: &ResolvedSuite, seed: u64, family: Option<furnace::gate::RunFamily>) -> SuiteRun {
+    let stop = AtomicBool::new(false);
+    let options = RunOptions {
+        seed,
+        stop: &stop,
+        family,
+    };
+    run_suite(suite, &options, &Quiet).unwrap()
+}
 
 /// A furnace sphere (L = Le/(1 − ρ) = 2) with a 1 % bias budget, a correct path tracer
 /// and the same one with its cosine left out (a bias far above 1 %).
@@ -28,17 +39,7 @@ const BIAS_SUITE: &str = r#"{
 #[test]
 fn a_bias_budget_plans_its_power_and_catches_the_bug() {
     let suite = ResolvedSuite::from_text(BIAS_SUITE.into(), Path::new("bias.json")).unwrap();
-    let stop = AtomicBool::new(false);
-    let run = run_suite(
-        &suite,
-        &RunOptions {
-            seed: 3,
-            stop: &stop,
-            family: None,
-        },
-        &Quiet,
-    )
-    .unwrap();
+    let run = run(&suite, 3, None);
     for o in &run.outcomes {
         let plan = o.bias_plan.expect("a bias budget states its plan");
         assert!(!plan.capped(), "{}: {plan:?}", o.estimator);
@@ -64,17 +65,7 @@ fn a_bias_budget_plans_its_power_and_catches_the_bug() {
 fn a_capped_bias_budget_says_so() {
     let capped = BIAS_SUITE.replace("\"max_samples\": 2000000", "\"max_samples\": 200");
     let suite = ResolvedSuite::from_text(capped, Path::new("capped.json")).unwrap();
-    let stop = AtomicBool::new(false);
-    let run = run_suite(
-        &suite,
-        &RunOptions {
-            seed: 3,
-            stop: &stop,
-            family: None,
-        },
-        &Quiet,
-    )
-    .unwrap();
+    let run = run(&suite, 3, None);
     let o = &run.outcomes[0];
     let plan = o.bias_plan.unwrap();
     assert!(
@@ -127,17 +118,7 @@ const DEPTH_SUITE: &str = r#"{
 #[test]
 fn a_depth_limited_estimator_is_judged_against_the_truncated_sum() {
     let suite = ResolvedSuite::from_text(DEPTH_SUITE.into(), Path::new("depth.json")).unwrap();
-    let stop = AtomicBool::new(false);
-    let run = run_suite(
-        &suite,
-        &RunOptions {
-            seed: 1,
-            stop: &stop,
-            family: None,
-        },
-        &Quiet,
-    )
-    .unwrap();
+    let run = run(&suite, 1, None);
     let [limited, off_by_one, full] = run.outcomes.as_slice() else {
         panic!("three outcomes")
     };
@@ -208,23 +189,13 @@ const FAMILY_SUITE: &str = r#"{
 fn a_run_level_correction_holds_the_runs_false_alarm_rate() {
     use furnace::gate::{RunCorrection, RunFamily};
     let suite = ResolvedSuite::from_text(FAMILY_SUITE.into(), Path::new("family.json")).unwrap();
-    let stop = AtomicBool::new(false);
     let fails = |run: &furnace::suite::SuiteRun| {
         run.outcomes
             .iter()
             .filter(|o| !o.planted && o.verdict == Verdict::Fail)
             .count()
     };
-    let own = run_suite(
-        &suite,
-        &RunOptions {
-            seed: 1,
-            stop: &stop,
-            family: None,
-        },
-        &Quiet,
-    )
-    .unwrap();
+    let own = run(&suite, 1, None);
     assert!(
         fails(&own) > 0,
         "at α = 0.5 some of 12 correct jobs fail by chance"
@@ -235,16 +206,7 @@ fn a_run_level_correction_holds_the_runs_false_alarm_rate() {
         alpha: 1e-4,
         correction: RunCorrection::Holm,
     };
-    let held = run_suite(
-        &suite,
-        &RunOptions {
-            seed: 1,
-            stop: &stop,
-            family: Some(family),
-        },
-        &Quiet,
-    )
-    .unwrap();
+    let held = run(&suite, 1, Some(family));
     assert_eq!(
         fails(&held),
         0,
@@ -278,15 +240,9 @@ fn a_meter_nobody_hits_is_inconclusive_not_biased() {
             }}]}}"#
         )
     };
-    let stop = AtomicBool::new(false);
-    let options = RunOptions {
-        seed: 1,
-        stop: &stop,
-        family: None,
-    };
     let tiny =
         ResolvedSuite::from_text(suite(1e-5, r#""particle_bsdf""#), Path::new("t.json")).unwrap();
-    let run = run_suite(&tiny, &options, &Quiet).unwrap();
+    let run = run(&tiny, 1, None);
     let o = &run.outcomes[0];
     assert_eq!(o.estimate, Some(0.0), "no particle lands: {o:?}");
     assert_eq!(o.verdict, Verdict::Inconclusive, "{:?}", o.reason);
@@ -312,13 +268,7 @@ fn an_expected_value_of_zero_is_inconclusive() {
     }]}"#;
     let suite = ResolvedSuite::from_text(text.into(), Path::new("dark.json")).unwrap();
     assert_eq!(suite.cases[0].sensors[0].expected, [0.0]);
-    let stop = AtomicBool::new(false);
-    let options = RunOptions {
-        seed: 1,
-        stop: &stop,
-        family: None,
-    };
-    let run = run_suite(&suite, &options, &Quiet).unwrap();
+    let run = run(&suite, 1, None);
     let o = &run.outcomes[0];
     assert_eq!(o.verdict, Verdict::Inconclusive, "{:?}", o.reason);
     assert!(
