@@ -277,3 +277,120 @@ fn an_expected_value_of_zero_is_inconclusive() {
         o.reason
     );
 }
+
+/// `Le` near the ends of f64's range (issue 10): the squares of the samples leave the
+/// range, so unscaled moments gave `± inf, p = 1` (every planted bug passed) at 1e300 and
+/// `± 0, p = 0` (every correct estimator failed) at 1e-300. Held scaled, each verdict is
+/// the one `Le` = 1 gives.
+#[test]
+fn an_emission_near_the_ends_of_the_range_gives_the_verdicts_of_one() {
+    let verdicts = |le: &str| -> Vec<(String, Verdict, f64)> {
+        let text = format!(
+            r#"{{"name": "range", "seed": 1, "cases": [{{"name": "furnace",
+            "scene": {{"furnace_sphere": {{"radius": 1.0, "le": {le}, "albedo": 0.5}}}},
+            "sensors": [{{"radiance_meter": {{"position": [0.2, -0.1, 0.3], "direction": [1, 2, -0.5]}}}}],
+            "estimators": ["path_bsdf", "path_nee", "planted_pdf_off_by_factor"],
+            "budget": {{"samples": 20000}}, "alpha": 1e-4,
+            "sensitivity": {{"relative_bias": 0.5, "power": 0.9}}}}]}}"#
+        );
+        let suite = ResolvedSuite::from_text(text, Path::new("range.json")).unwrap();
+        run(&suite, 1, None)
+            .outcomes
+            .iter()
+            .map(|o| (o.estimator.clone(), o.verdict, o.p_value))
+            .collect()
+    };
+    let one = verdicts("1.0");
+    assert_eq!(
+        one.iter().map(|v| v.1).collect::<Vec<_>>(),
+        [Verdict::Pass, Verdict::Pass, Verdict::Fail]
+    );
+    for le in ["1e300", "1e-300", "1e160", "1e-160"] {
+        let v = verdicts(le);
+        for (a, b) in v.iter().zip(&one) {
+            assert_eq!((&a.0, a.1), (&b.0, b.1), "Le = {le}");
+            let (pa, pb) = (a.2, b.2);
+            assert!(
+                (pa - pb).abs() <= 1e-9 * pb.max(1e-300),
+                "Le = {le}: p {pa} vs {pb}"
+            );
+        }
+    }
+}
+
+/// One case of `plane_under_disk` (radius 0.5, Le 2, ρ 0.7) at `height`, its irradiance
+/// over a disk of radius 0.2 under the light, at 20 000 samples.
+fn plane_under_disk_at(height: &str) -> Vec<(String, Verdict, Option<String>, f64)> {
+    let text = format!(
+        r#"{{"name": "aspect", "seed": 1, "cases": [{{"name": "pud",
+        "scene": {{"plane_under_disk": {{"radius": 0.5, "height": {height}, "le": 2.0, "albedo": 0.7, "half_size": 10.0}}}},
+        "sensors": [{{"irradiance_meter": {{"primitive": 0, "region": {{"disk": {{"center": [0, 0, 0], "normal": [0, 0, 1], "radius": 0.2}}}}}}}}],
+        "estimators": ["path_bsdf", "path_nee", "particle_connect"],
+        "budget": {{"samples": 20000}}, "alpha": 1e-4,
+        "sensitivity": {{"relative_bias": 0.5, "power": 0.9}}}}]}}"#
+    );
+    let suite = ResolvedSuite::from_text(text, Path::new("aspect.json")).unwrap();
+    let expected = suite.cases[0].sensors[0].expected[0];
+    run(&suite, 1, None)
+        .outcomes
+        .iter()
+        .map(|o| (o.estimator.clone(), o.verdict, o.reason.clone(), expected))
+        .collect()
+}
+
+/// Far from its light (h = 10⁸, issue 10) the plane's irradiance is `πL a²/(a² + h²)`
+/// ≈ 1.57e-16, which the configuration factor `½(1 − X/√·)` lost to cancellation (it read
+/// 0, so every correct connection failed and a planted bug would pass); the light is out
+/// of reach of BSDF sampling (it subtends 2.5e-17 sr), which is inconclusive, not a pass
+/// of 0 against 0.
+#[test]
+fn a_light_far_above_its_receiver_keeps_its_closed_form() {
+    let v = plane_under_disk_at("1e8");
+    let e = v[0].3;
+    let exact = std::f64::consts::PI * 2.0 * 0.25 / (0.25 + 1e16);
+    assert!(((e - exact) / exact).abs() < 1e-6, "{e} vs {exact}");
+    assert_eq!(v[0].1, Verdict::Inconclusive, "{:?}", v[0]);
+    assert!(
+        v[0].2
+            .as_ref()
+            .unwrap()
+            .contains("0 of 20000 samples contributed"),
+        "{:?}",
+        v[0]
+    );
+    assert_eq!(v[1].1, Verdict::Pass, "{:?}", v[1]);
+    assert_eq!(v[2].1, Verdict::Pass, "{:?}", v[2]);
+}
+
+/// 10⁻⁸ under its light (issue 10), the plane's irradiance is `2π` nearly everywhere,
+/// and connections (NEE by area, a light path's connection to the meter) carry
+/// `cos θ cos θ'/d²`, which is non-negligible only within ~h of the receiving point: their
+/// variance is ∝ (a/h)², and in 20 000 samples none came near (largest sample ≈ 4e-6).
+/// The sample cannot tell that from a broken estimator: inconclusive, with the reason,
+/// not "biased by 3e10 standard errors". BSDF sampling hits the light: it passes.
+#[test]
+fn a_receiver_almost_touching_its_light_is_inconclusive_for_connections() {
+    let v = plane_under_disk_at("1e-8");
+    assert_eq!(v[0].1, Verdict::Pass, "{:?}", v[0]);
+    for o in &v[1..] {
+        assert_eq!(o.1, Verdict::Inconclusive, "{o:?}");
+        assert!(o.2.as_ref().unwrap().contains("no sample reached"), "{o:?}");
+    }
+}
+
+/// A sphere of radius 1e155 has R² = ∞: its rays hit nothing and its closed form read 0
+/// (the answer is 2), so every estimator passed (issue 10). Lengths are refused outside
+/// [1e-100, 1e100], naming the field and the range.
+#[test]
+fn a_length_whose_square_leaves_f64_is_refused() {
+    for r in ["1e155", "1e-155"] {
+        let text = BIAS_SUITE.replace(r#""radius": 1.0"#, &format!(r#""radius": {r}"#));
+        let e = ResolvedSuite::from_text(text, Path::new("bias.json")).unwrap_err();
+        let m = e.to_string();
+        assert!(
+            m.contains("cases[0].scene.furnace_sphere")
+                && m.contains(&format!("radius R = {r} is outside [1e-100, 1e100]")),
+            "{m}"
+        );
+    }
+}

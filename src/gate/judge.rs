@@ -244,7 +244,7 @@ pub fn judge(
     let p: Vec<f64> = tests.iter().map(|t| t.p_value).collect();
     let (family_p, rejected) = holm_family(&p, alpha)?;
     let power = power_statement(&est, expected, alpha, sensitivity)?;
-    let unjudged = unjudged_values(&est, alpha)?;
+    let unjudged = unjudged_values(&est, expected, alpha)?;
     // `unjudged` is in value order: a binary search, not a scan per rejection (a camera
     // can have a million of each).
     let is_unjudged = |i: usize| {
@@ -350,9 +350,32 @@ pub fn judge(
     })
 }
 
+/// No sample came within [`REACH`] of the expected value's magnitude.
+pub const REACH: f64 = 1e-3;
+
+/// Why a value whose every sample lies below `REACH·|expected|` in magnitude can be judged
+/// by no test: its mean cannot reach the expected value unless values far larger than any
+/// drawn exist, and whether they do (a correct estimator whose mass lies in events this
+/// budget never drew: a receiver 10⁻⁸ under its light, a sky dome reached by few light
+/// paths) or not (an estimator that misses nearly all of it) is not in the sample. A
+/// correct estimate's mean reaches its expected value, so its largest sample does too:
+/// this never holds back a pass.
+fn out_of_reach(acc: &crate::stats::Accumulator, expected: f64) -> Option<String> {
+    let largest = acc.max().abs().max(acc.min().abs());
+    (expected != 0.0 && acc.count() > 0 && largest < REACH * expected.abs()).then(|| {
+        format!(
+            "no sample reached {REACH:e} of the expected value (largest |sample| {largest:.3e} against {expected:.4e}): the estimate's mass would lie in values this budget never drew, or the estimator misses nearly all of it; the sample cannot tell which (a strategy that samples where the contribution is, or a far larger budget, settles it)",
+                    )
+    })
+}
+
 /// The values the t test cannot judge: by the normality rule at the per-value level, or
 /// by a heavy tail.
-fn unjudged_values(est: &Estimate, alpha: f64) -> Result<Vec<Unjudged>, GateError> {
+fn unjudged_values(
+    est: &Estimate,
+    expected: &[f64],
+    alpha: f64,
+) -> Result<Vec<Unjudged>, GateError> {
     let m = est.values.len().max(1);
     let thresholds = NormalityRule::default().at_level(alpha / m as f64)?;
     let pooled = if m > 1 {
@@ -412,7 +435,7 @@ fn unjudged_values(est: &Estimate, alpha: f64) -> Result<Vec<Unjudged>, GateErro
             pooled.max(acc.skewness().abs())
         };
         // The side of the skewness: the sign of the value's own third moment.
-        let m3 = acc.m3();
+        let m3 = acc.third_standardized();
         let side = if m3 > 0.0 {
             1.0
         } else if m3 < 0.0 {
@@ -423,7 +446,7 @@ fn unjudged_values(est: &Estimate, alpha: f64) -> Result<Vec<Unjudged>, GateErro
         // A spread at rounding level is a constant sample too (the rule tests M2 = 0).
         let rounding_constant = acc.count() >= 2
             && acc.nonzero() > 0
-            && acc.m2() > 0.0
+            && !acc.is_constant()
             && acc.std_dev() <= ROUNDING_TOLERANCE * acc.mean().abs();
         let judged = if rounding_constant && acc.count() < thresholds.min_constant_samples {
             Judgeable::CannotJudge(CannotJudge::ConstantSample {
@@ -440,6 +463,27 @@ fn unjudged_values(est: &Estimate, alpha: f64) -> Result<Vec<Unjudged>, GateErro
                 CannotJudge::TooFewSamples { .. } | CannotJudge::ConstantSample { .. }
             )
         );
+        // Few or no contributions say more than the size of the ones there are.
+        let few = matches!(
+            judged,
+            Judgeable::CannotJudge(
+                CannotJudge::TooFewSamples { .. } | CannotJudge::FewContributions { .. }
+            )
+        );
+        if let Some(reason) = out_of_reach(acc, expected[i]).filter(|_| !few) {
+            let reason = if out.len() < REASONS_KEPT {
+                reason
+            } else {
+                String::new()
+            };
+            out.push(Unjudged {
+                index: i,
+                reason,
+                skew_sign: None,
+                unusable: true,
+            });
+            continue;
+        }
         let unjudged = match judged {
             Judgeable::CannotJudge(
                 why @ (CannotJudge::Skewed { .. } | CannotJudge::FewContributions { .. }),

@@ -242,9 +242,15 @@ impl CaseOutcome {
             .values
             .get(out.measurement.min(pooled.values.len().saturating_sub(1)))
         {
+            // A variance that leaves f64's range (values near 1e±300: σ² ≈ 1e±600) is
+            // absent, never a silent ∞ or 0; the verdict is taken in the accumulator's
+            // own scale and is unaffected.
             let variance = acc.variance();
-            out.variance = variance.is_finite().then_some(variance);
-            out.efficiency = efficiency(variance, t).ok();
+            let representable = variance.is_finite() && (variance > 0.0 || acc.is_constant());
+            out.variance = representable.then_some(variance);
+            out.efficiency = representable
+                .then(|| efficiency(variance, t).ok())
+                .flatten();
         }
         out.curve = sampled.curve.clone();
         let (n, rmse): (Vec<f64>, Vec<f64>) = out

@@ -17,6 +17,24 @@ pub fn positive(name: &'static str, value: f64) -> SceneResult<f64> {
     }
 }
 
+/// The range of lengths (radii, sizes, heights): `[10⁻¹⁰⁰, 10¹⁰⁰]`, so that their squares
+/// (areas, squared distances, the quadratics of ray casting) stay well inside `f64`
+/// (a sphere of radius 10¹⁵⁵ has `R² = ∞`: its rays hit nothing and its closed form read 0).
+pub const LENGTH_RANGE: (f64, f64) = (1e-100, 1e100);
+
+/// `value ∈ [10⁻¹⁰⁰, 10¹⁰⁰]`: a radius, size, height or distance (see [`LENGTH_RANGE`]).
+pub fn length(name: &'static str, value: f64) -> SceneResult<f64> {
+    if (LENGTH_RANGE.0..=LENGTH_RANGE.1).contains(&value) {
+        Ok(value)
+    } else {
+        Err(SceneError::OutOfRange {
+            name,
+            value,
+            range: "[1e-100, 1e100] (a length whose square stays inside f64)",
+        })
+    }
+}
+
 /// `value ∈ [0, ∞)`: radiance, irradiance, intensity.
 pub fn non_negative(name: &'static str, value: f64) -> SceneResult<f64> {
     if value.is_finite() && value >= 0.0 {

@@ -6,7 +6,7 @@ use thiserror::Error;
 #[derive(Clone, Debug, Error, PartialEq)]
 pub enum SceneError {
     /// A number outside its allowed range (NaN and ±∞ are outside every range).
-    #[error("{name} = {value} is outside {range}")]
+    #[error("{name} = {} is outside {range}", number(*value))]
     OutOfRange {
         /// The parameter, with its symbol, e.g. `albedo ρ`.
         name: &'static str,
@@ -33,3 +33,14 @@ pub enum SceneError {
 
 /// `Result` with a [`SceneError`].
 pub type SceneResult<T> = Result<T, SceneError>;
+
+/// A number as a person reads it: plain where that is short (`-1`, `0.25`), in scientific
+/// notation far from 1 (`1e308`, not 309 digits).
+fn number(x: f64) -> String {
+    let plain = format!("{x}");
+    if plain.len() <= 12 {
+        plain
+    } else {
+        format!("{x:e}")
+    }
+}

@@ -7,6 +7,11 @@
 //! statistical moments", Sandia SAND2008-6212, eqs. (1.5)–(1.6) (Terriberry 2007 for the
 //! push). They are computed from the old mean and M2, beside the original arithmetic, so
 //! `count`, `mean`, `M2`, `min`, `max` are bit-identical to the two-moment accumulator.
+//!
+//! Scaled by a power of two: values far from 1 (an `Le` of 1e300 or 1e-300) are held as
+//! `x·2⁻ᵉ`, with `e` a multiple of [`SCALE_STEP`] taken from the first non-zero sample, so
+//! that `M2 … M4` neither overflow to ∞ nor underflow to 0. Multiplying by a power of two
+//! is exact, so for values within `2^±SCALE_STEP` (`e = 0`) nothing changes, bit for bit.
 
 use serde::{Deserialize, Serialize};
 use std::iter::FromIterator;
@@ -37,6 +42,39 @@ pub struct Accumulator {
     m3: f64,
     #[serde(default)]
     m4: f64,
+    /// The moments are of `x·2⁻ᵉ` (see the module documentation); absent (0) in files
+    /// written before it existed and whenever it is 0.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    scale: i32,
+}
+
+/// Scale exponents are multiples of this: values within `2^±64` of 1 are held as they are,
+/// and no power up to the fourth of a held value can leave the range of `f64`.
+pub const SCALE_STEP: i32 = 64;
+
+fn is_zero(e: &i32) -> bool {
+    *e == 0
+}
+
+/// The scale exponent for values like `x`: `log₂|x|` rounded to a multiple of [`SCALE_STEP`].
+fn scale_for(x: f64) -> i32 {
+    let e = x.abs().log2().round() as i32;
+    (e as f64 / SCALE_STEP as f64).round() as i32 * SCALE_STEP
+}
+
+/// `x·2ᵏ` for any `k` (`ldexp`), in steps that stay within `f64`'s exponents; exact
+/// unless the result leaves the range of `f64`.
+fn ldexp(mut x: f64, mut k: i32) -> f64 {
+    const STEP: i32 = 1000;
+    while k > STEP {
+        x *= 2f64.powi(STEP);
+        k -= STEP;
+    }
+    while k < -STEP {
+        x *= 2f64.powi(-STEP);
+        k += STEP;
+    }
+    x * 2f64.powi(k)
 }
 
 impl Accumulator {
@@ -63,8 +101,18 @@ impl Accumulator {
             self.min = self.min.min(x);
             self.max = self.max.max(x);
         }
+        if x != 0.0 {
+            let e = scale_for(x);
+            if self.nonzero == 0 {
+                // Only zeros so far: every moment is 0 in any scale.
+                self.scale = e;
+            } else if e > self.scale + 4 * SCALE_STEP {
+                self.rescale(e);
+            }
+        }
         self.count += 1;
         self.nonzero += u64::from(x != 0.0);
+        let x = ldexp(x, -self.scale);
         let delta = x - self.mean;
         // Pébay (2008) eq. (1.5) with n the new count: δₙ = δ/n, t = δ·δₙ·(n − 1),
         // M4 += t δₙ² (n² − 3n + 3) + 6 δₙ² M2 − 4 δₙ M3, M3 += t δₙ (n − 2) − 3 δₙ M2,
@@ -107,6 +155,16 @@ impl Accumulator {
             self.non_finite = non_finite;
             return;
         }
+        let mut other = *other;
+        if self.nonzero == 0 {
+            self.scale = other.scale;
+        } else if other.nonzero == 0 {
+            other.scale = self.scale;
+        } else if self.scale < other.scale {
+            self.rescale(other.scale);
+        } else if other.scale < self.scale {
+            other.rescale(self.scale);
+        }
         let na = self.count as f64;
         let nb = other.count as f64;
         let n = na + nb;
@@ -144,6 +202,61 @@ impl Accumulator {
         out
     }
 
+    /// Holds the moments at scale exponent `e` instead (exact but for what leaves the
+    /// range of `f64`: going to a larger `e`, negligible parts may underflow to 0).
+    fn rescale(&mut self, e: i32) {
+        let k = self.scale - e;
+        self.mean = ldexp(self.mean, k);
+        self.m2 = ldexp(self.m2, 2 * k);
+        self.m3 = ldexp(self.m3, 3 * k);
+        self.m4 = ldexp(self.m4, 4 * k);
+        self.scale = e;
+    }
+
+    /// The exponent `e` of the power of two the moments are held in (0 for values within
+    /// `2^±64` of 1).
+    pub fn scale_exponent(&self) -> i32 {
+        self.scale
+    }
+
+    /// `(M2, M3, M4)` of the samples divided by `2ᵉ`: sums of several accumulators' moments
+    /// taken at one common `e` (the largest [`Accumulator::scale_exponent`]) stay finite
+    /// where the unscaled ones overflow or underflow.
+    pub fn moment_sums_at(&self, e: i32) -> (f64, f64, f64) {
+        let k = self.scale - e;
+        (
+            ldexp(self.m2, 2 * k),
+            ldexp(self.m3, 3 * k),
+            ldexp(self.m4, 4 * k),
+        )
+    }
+
+    /// Whether every finite sample is the same (`M2 = 0`; `false` when empty).
+    pub fn is_constant(&self) -> bool {
+        self.count > 0 && self.m2 == 0.0
+    }
+
+    /// `ln s²`, finite where `s²` itself overflows or underflows; `NaN` when `n < 2`.
+    pub fn ln_variance(&self) -> f64 {
+        if self.count < 2 {
+            f64::NAN
+        } else {
+            (self.m2 / (self.count - 1) as f64).ln()
+                + 2.0 * self.scale as f64 * std::f64::consts::LN_2
+        }
+    }
+
+    /// The sample's third standardized moment `(M3/n) / s³`, with `s` the unbiased
+    /// standard deviation (scale free); `NaN` when `n < 2` or `M2 = 0`.
+    pub fn third_standardized(&self) -> f64 {
+        if self.count < 2 || self.m2 <= 0.0 {
+            return f64::NAN;
+        }
+        let n = self.count as f64;
+        let s = (self.m2 / (n - 1.0)).sqrt();
+        (self.m3 / n) / (s * s * s)
+    }
+
     /// Number of finite samples (the ones that enter the moments).
     pub fn count(&self) -> u64 {
         self.count
@@ -164,16 +277,18 @@ impl Accumulator {
         if self.count == 0 {
             f64::NAN
         } else {
-            self.mean
+            ldexp(self.mean, self.scale)
         }
     }
 
-    /// Sum of squared deviations from the mean, `M2 = Σ (xᵢ − x̄)²`; `NaN` when empty.
+    /// Sum of squared deviations from the mean, `M2 = Σ (xᵢ − x̄)²`; `NaN` when empty
+    /// (it may overflow or underflow for values far from 1: see
+    /// [`Accumulator::moment_sums_at`]).
     pub fn m2(&self) -> f64 {
         if self.count == 0 {
             f64::NAN
         } else {
-            self.m2
+            ldexp(self.m2, 2 * self.scale)
         }
     }
 
@@ -182,18 +297,30 @@ impl Accumulator {
         if self.count < 2 {
             f64::NAN
         } else {
-            self.m2 / (self.count - 1) as f64
+            ldexp(self.m2 / (self.count - 1) as f64, 2 * self.scale)
         }
     }
 
-    /// Sample standard deviation `s = √s²`; `NaN` when `n < 2`.
+    /// Sample standard deviation `s = √s²`; `NaN` when `n < 2`. (Taken in the held
+    /// scale, so it is finite where `s²` is not.)
     pub fn std_dev(&self) -> f64 {
-        self.variance().sqrt()
+        if self.count < 2 {
+            f64::NAN
+        } else {
+            ldexp((self.m2 / (self.count - 1) as f64).sqrt(), self.scale)
+        }
     }
 
     /// Standard error of the mean `s / √n`; `NaN` when `n < 2`.
     pub fn std_error(&self) -> f64 {
-        (self.variance() / self.count as f64).sqrt()
+        if self.count < 2 {
+            f64::NAN
+        } else {
+            ldexp(
+                (self.m2 / (self.count - 1) as f64 / self.count as f64).sqrt(),
+                self.scale,
+            )
+        }
     }
 
     /// Number of finite samples different from 0 (the contributions of a measurement).
@@ -206,7 +333,7 @@ impl Accumulator {
         if self.count == 0 {
             f64::NAN
         } else {
-            self.m3
+            ldexp(self.m3, 3 * self.scale)
         }
     }
 
@@ -215,7 +342,7 @@ impl Accumulator {
         if self.count == 0 {
             f64::NAN
         } else {
-            self.m4
+            ldexp(self.m4, 4 * self.scale)
         }
     }
 
@@ -312,6 +439,60 @@ mod tests {
         let mean = xs.iter().sum::<f64>() / n;
         let m2 = xs.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>();
         (mean, m2)
+    }
+
+    /// Values near the ends of f64's range (×2^±1000) give the statistics of the same
+    /// values near 1, scaled back: moments, skewness, kurtosis and ln s², also when merged.
+    #[test]
+    fn values_near_the_ends_of_the_range_keep_their_moments() {
+        let xs: Vec<f64> = (0..200)
+            .map(|i| 1.0 + ((i * 37) % 101) as f64 / 7.0)
+            .collect();
+        let base = Accumulator::from_slice(&xs);
+        for k in [1000, -1000, 200, -200] {
+            let f = 2f64.powi(k / 2) * 2f64.powi(k - k / 2);
+            let ys: Vec<f64> = xs.iter().map(|x| x * f).collect();
+            let acc = Accumulator::from_slice(&ys);
+            let (a, b) = ys.split_at(77);
+            let merged = Accumulator::from_slice(a) + Accumulator::from_slice(b);
+            for acc in [acc, merged] {
+                assert_ne!(acc.scale_exponent(), 0, "{k}");
+                let rel = |x: f64, y: f64| ((x - y) / y).abs();
+                assert!(rel(acc.mean(), base.mean() * f) < 1e-14, "{k}");
+                assert!(rel(acc.std_dev(), base.std_dev() * f) < 1e-13, "{k}");
+                assert!(rel(acc.std_error(), base.std_error() * f) < 1e-13, "{k}");
+                assert!(rel(acc.skewness(), base.skewness()) < 1e-12, "{k}");
+                assert!(
+                    rel(acc.excess_kurtosis(), base.excess_kurtosis()) < 1e-12,
+                    "{k}"
+                );
+                let ln = base.ln_variance() + 2.0 * k as f64 * std::f64::consts::LN_2;
+                assert!((acc.ln_variance() - ln).abs() < 1e-12, "{k}");
+                assert!(!acc.is_constant());
+                assert_eq!(acc.nonzero(), 200);
+            }
+        }
+        // Unscaled, the same values lose their spread: the squares leave the range.
+        let big: Vec<f64> = xs.iter().map(|x| x * 1e300).collect();
+        let naive_m2: f64 = big.iter().map(|x| x * x).sum();
+        assert!(naive_m2.is_infinite());
+    }
+
+    /// Values near 1 are held unscaled: bit for bit what the arithmetic of the
+    /// module documentation gives, and a merge of an extreme part with zeros adopts its scale.
+    #[test]
+    fn values_near_one_are_not_rescaled() {
+        let acc = Accumulator::from_slice(&[0.25, 3.0, 1e-12, 7e15]);
+        assert_eq!(acc.scale_exponent(), 0);
+        let mut z = Accumulator::zeros(10);
+        z.merge(&Accumulator::from_slice(&[1e-300, 2e-300]));
+        assert_eq!(z.count(), 12);
+        assert!(z.std_dev() > 0.0 && z.std_dev() < 1e-299);
+        let mut w = Accumulator::from_slice(&[1e-300, 2e-300]);
+        w.merge_zeros(10);
+        assert_eq!(w.scale_exponent(), z.scale_exponent());
+        assert!(((w.mean() - z.mean()) / z.mean()).abs() < 1e-15);
+        assert!(((w.std_dev() - z.std_dev()) / z.std_dev()).abs() < 1e-14);
     }
 
     #[test]

@@ -47,20 +47,22 @@ pub fn johnson_t_test(
     if n < 3 {
         return Err(StatsError::TooFewSamples { needed: 3, got: n });
     }
-    let s2 = acc.variance();
-    if s2 <= 0.0 {
+    if acc.is_constant() {
         return Err(StatsError::Degenerate("zero sample variance"));
     }
+    // In units of s (so values near the ends of f64's range neither overflow nor
+    // underflow): with d̃ = d/s and γ = μ̂₃/s³, t₁ = √n d̃ + γ/(6√n) + √n γ d̃²/3.
     let nf = n as f64;
-    let mu3 = acc.m3() / nf;
-    let d = acc.mean() - expected;
-    let se = (s2 / nf).sqrt();
-    let statistic = (d + mu3 / (6.0 * s2 * nf) + mu3 * d * d / (3.0 * s2 * s2)) / se;
+    let root_n = nf.sqrt();
+    let d = (acc.mean() - expected) / acc.std_dev();
+    let gamma = acc.third_standardized();
+    let plain = root_n * d;
+    let statistic = plain + gamma / (6.0 * root_n) + root_n * gamma * d * d / 3.0;
     let dof = nf - 1.0;
     let p_value = two_sided_t_p_value(statistic, dof)?;
     Ok(JohnsonT {
         statistic,
-        plain: d / se,
+        plain,
         dof,
         p_value,
         passed: p_value >= alpha,

@@ -282,7 +282,7 @@ impl Thresholds {
             return Judgeable::CannotJudge(CannotJudge::TooFewSamples { count });
         }
         let nonzero = acc.nonzero();
-        if acc.m2() == 0.0 && nonzero > 0 {
+        if acc.is_constant() && nonzero > 0 {
             return if count >= self.min_constant_samples {
                 Judgeable::Constant
             } else {
@@ -317,16 +317,28 @@ impl Thresholds {
     }
 }
 
+/// The largest scale exponent of the non-empty accumulators (0 when none): moment sums
+/// taken there stay finite (see [`Accumulator::moment_sums_at`]).
+pub fn common_scale(accs: &[Accumulator]) -> i32 {
+    accs.iter()
+        .filter(|a| a.nonzero() > 0)
+        .map(Accumulator::scale_exponent)
+        .max()
+        .unwrap_or(0)
+}
+
 /// The skewness of measurements that share a shape, each about its own mean:
 /// `√N ΣM3ᵢ / (ΣM2ᵢ)^{3/2}`, `N = Σnᵢ` (the pooled within-group third and second moments,
 /// as a one-way layout pools variances). Large measurements weigh more. `NaN` when
 /// `ΣM2 = 0`.
 pub fn pooled_skewness(accs: &[Accumulator]) -> f64 {
+    let e = common_scale(accs);
     let (mut n, mut m2, mut m3) = (0u64, 0.0f64, 0.0f64);
     for a in accs.iter().filter(|a| a.count() > 0) {
+        let (a2, a3, _) = a.moment_sums_at(e);
         n += a.count();
-        m2 += a.m2();
-        m3 += a.m3();
+        m2 += a2;
+        m3 += a3;
     }
     if m2 > 0.0 {
         (n as f64).sqrt() * m3 / (m2 * m2.sqrt())

@@ -80,9 +80,10 @@ pub fn replica_variances_agree(
             })
         }
         None => {
+            let e = super::normality::common_scale(replicas);
             let n: f64 = replicas.iter().map(|a| a.count() as f64).sum();
-            let m2: f64 = replicas.iter().map(|a| a.m2()).sum();
-            let m4: f64 = replicas.iter().map(|a| a.m4()).sum();
+            let m2: f64 = replicas.iter().map(|a| a.moment_sums_at(e).0).sum();
+            let m4: f64 = replicas.iter().map(|a| a.moment_sums_at(e).2).sum();
             n * m4 / (m2 * m2) - 3.0
         }
     }
@@ -93,7 +94,7 @@ pub fn replica_variances_agree(
         .map(|a| {
             let n = a.count() as f64;
             let v = 2.0 / (n - 1.0) + kappa / n;
-            let y = a.variance().ln() + 0.5 * v;
+            let y = a.ln_variance() + 0.5 * v;
             sw += 1.0 / v;
             swy += y / v;
             (y, v)

@@ -67,8 +67,15 @@ pub fn welch_t_test(
         }
     }
     let (na, nb) = (a.count() as f64, b.count() as f64);
-    let (va_n, vb_n) = (a.variance() / na, b.variance() / nb);
-    let se = (va_n + vb_n).sqrt();
+    // In units of the larger standard error, so that squares of values near the ends of
+    // f64's range stay finite (the degrees of freedom are scale free).
+    let unit = a.std_error().max(b.std_error());
+    let unit = if unit > 0.0 { unit } else { 1.0 };
+    let (va_n, vb_n) = (
+        (a.std_error() / unit).powi(2),
+        (b.std_error() / unit).powi(2),
+    );
+    let se = (va_n + vb_n).sqrt() * unit;
     let difference = a.mean() - b.mean();
     let equal = equal_to_rounding(a.mean(), b.mean());
     let (statistic, dof, p_value, half) = if equal || se == 0.0 {

@@ -196,13 +196,30 @@ impl Replica {
         let Some(t) = &self.tally else {
             return (0.0, 0, 0.0);
         };
+        let unit = error_unit(expected);
         let mut sq = 0.0;
         let mut k = 0;
         for (a, e) in t.values.iter().zip(expected) {
-            sq += (a.mean() - e).powi(2);
+            sq += ((a.mean() - e) / unit).powi(2);
             k += 1;
         }
         (sq, k, t.seconds)
+    }
+}
+
+/// The unit squared errors are summed in: the power of two nearest the largest expected
+/// value (1 when they are all 0), so that the squares of values near the ends of f64's
+/// range (an `Le` of 1e±300) neither overflow nor underflow. A power of two: exact.
+fn error_unit(expected: &[f64]) -> f64 {
+    let largest = expected
+        .iter()
+        .map(|e| e.abs())
+        .filter(|e| e.is_finite())
+        .fold(0.0f64, f64::max);
+    if largest > 0.0 {
+        2f64.powi(largest.log2().round() as i32)
+    } else {
+        1.0
     }
 }
 
@@ -324,7 +341,9 @@ fn curve(plan: &JobPlan, replicas: &[Replica], done: u64, expected: &[f64]) -> V
     if done == 0 || replicas.is_empty() {
         return Vec::new();
     }
-    let scale = (expected.iter().map(|e| e * e).sum::<f64>() / expected.len() as f64).sqrt();
+    let unit = error_unit(expected);
+    let scale =
+        (expected.iter().map(|e| (e / unit).powi(2)).sum::<f64>() / expected.len() as f64).sqrt();
     let point = |samples: u64, parts: &mut dyn Iterator<Item = (f64, usize, f64)>| {
         let (mut sq, mut k, mut seconds) = (0.0, 0usize, 0.0);
         for (s, n, t) in parts {
@@ -335,7 +354,7 @@ fn curve(plan: &JobPlan, replicas: &[Replica], done: u64, expected: &[f64]) -> V
         let rmse = (sq / k.max(1) as f64).sqrt();
         CurvePoint {
             samples,
-            rmse,
+            rmse: rmse * unit,
             relative_rmse: (scale > 0.0).then(|| rmse / scale),
             seconds: seconds / replicas.len() as f64,
         }

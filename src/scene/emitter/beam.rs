@@ -24,7 +24,7 @@ impl CollimatedBeam {
         Ok(Self {
             origin: check::finite_vector("beam origin", origin)?,
             direction: check::direction("beam direction d", direction)?,
-            radius: check::positive("beam radius r", radius)?,
+            radius: check::length("beam radius r", radius)?,
             irradiance: check::non_negative("beam irradiance E0", irradiance)?,
         })
     }

@@ -47,7 +47,7 @@ pub fn dielectric_box_in_furnace(
 ) -> SceneResult<DielectricBoxInFurnace> {
     let le = check::non_negative("radiance Le", le)?;
     let albedo = check::below_one("albedo ρ", albedo)?;
-    let radius = check::positive("furnace radius R", radius)?;
+    let radius = check::length("furnace radius R", radius)?;
     let index = check::within("refractive index n", index, 1e-2, 100.0, "[0.01, 100]")?;
     let aabox = AxisAlignedBox::new(min, max, Orientation::Outward)?;
     let far = min.abs().max(max.abs()).length();

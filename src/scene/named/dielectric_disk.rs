@@ -44,10 +44,10 @@ pub fn dielectric_disk_in_split_sphere(
     disk_radius: f64,
     index: f64,
 ) -> SceneResult<DielectricDiskInSplitSphere> {
-    let radius = check::positive("sphere radius R", radius)?;
+    let radius = check::length("sphere radius R", radius)?;
     let le_top = check::non_negative("upper radiance Le₊", le_top)?;
     let le_bottom = check::non_negative("lower radiance Le₋", le_bottom)?;
-    let disk_radius = check::positive("disk radius r", disk_radius)?;
+    let disk_radius = check::length("disk radius r", disk_radius)?;
     let index = check::within("refractive index n", index, 1e-2, 100.0, "[0.01, 100]")?;
     if disk_radius >= radius * (1.0 - 1e-6) {
         return Err(SceneError::Configuration {

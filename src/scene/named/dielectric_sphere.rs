@@ -63,8 +63,8 @@ pub fn dielectric_sphere_in_furnace(
 ) -> SceneResult<DielectricSphereInFurnace> {
     let le = check::non_negative("radiance Le", le)?;
     let albedo = check::below_one("albedo ρ", albedo)?;
-    let radius = check::positive("furnace radius R", radius)?;
-    let ball_radius = check::positive("ball radius a", ball_radius)?;
+    let radius = check::length("furnace radius R", radius)?;
+    let ball_radius = check::length("ball radius a", ball_radius)?;
     let index = check::within("refractive index n", index, 1e-2, 100.0, "[0.01, 100]")?;
     let center = check::finite_vector("ball centre", center)?;
     if center.length() + ball_radius >= radius * (1.0 - 1e-6) {

@@ -18,12 +18,20 @@ use glam::{DVec2, DVec3};
 use std::f64::consts::PI;
 
 /// The configuration factor from a point at distance `r` from the axis of a parallel
-/// disk of radius `a` at height `h`. The radicand is written as the product
-/// `(h² + (r − a)²)(h² + (r + a)²)` to avoid cancellation.
+/// disk of radius `a` at height `h`. The root is the product
+/// `√(h² + (r − a)²) √(h² + (r + a)²)` (no cancellation, no overflow), and where `X = h² + r² − a² ≥ 0`
+/// the difference `1 − X/√·` as the quotient it equals, `F = 2a²h² / (√·(√· + X))` (from
+/// `(√·)² − X² = 4a²h²`): far from the disk (`h ≫ a`) the difference of nearly equal terms
+/// would otherwise lose every digit (`h = 10⁸`: `F = 0` for `a²/h²`).
 pub fn disk_configuration_factor(a: f64, h: f64, r: f64) -> f64 {
-    let (a2, h2, r2) = (a * a, h * h, r * r);
-    let root = ((h2 + (r - a) * (r - a)) * (h2 + (r + a) * (r + a))).sqrt();
-    0.5 * (1.0 - (h2 + r2 - a2) / root)
+    let root = h.hypot(r - a) * h.hypot(r + a);
+    let x = h * h + r * r - a * a;
+    if x >= 0.0 {
+        let ah = a * h;
+        2.0 * (ah / root) * (ah / (root + x))
+    } else {
+        0.5 * (1.0 - x / root)
+    }
 }
 
 #[derive(Clone, Debug)]
@@ -50,7 +58,7 @@ impl PlaneUnderDisk {
         half_size: f64,
     ) -> SceneResult<Self> {
         let receiver = Receiver::new(albedo, half_size)?;
-        let height = check::positive("disk height h", height)?;
+        let height = check::length("disk height h", height)?;
         let disk = Disk::new(DVec3::new(0.0, 0.0, height), -DVec3::Z, radius)?;
         let mut b = SceneBuilder::new();
         b.add(receiver.primitive()?);

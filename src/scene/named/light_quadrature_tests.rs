@@ -53,7 +53,7 @@ fn on_plane(scene: &dyn AnalyticScene, p: DVec3) -> SurfacePoint {
 #[test]
 fn disk_light_on_and_off_axis() {
     let mut worst: f64 = 0.0;
-    for (a, h) in [(1.0, 1.0), (0.5, 2.0), (2.0, 0.3)] {
+    for (a, h) in [(1.0, 1.0), (0.5, 2.0), (2.0, 0.3), (0.5, 1e8), (1e-3, 1e4)] {
         let s = PlaneUnderDisk::new(a, h, 3.0, 0.6, 20.0).unwrap();
         // On the axis: E = π L0 a²/(a² + h²).
         let axis = s.irradiance_at(DVec2::ZERO);
@@ -184,7 +184,10 @@ fn collimated_beam_equals_distant_facing_disk() {
 #[test]
 fn bad_named_scene_parameters_are_named() {
     let e = PlaneUnderDisk::new(1.0, -1.0, 1.0, 0.5, 10.0).unwrap_err();
-    assert_eq!(e.to_string(), "disk height h = -1 is outside (0, ∞)");
+    assert_eq!(
+        e.to_string(),
+        "disk height h = -1 is outside [1e-100, 1e100] (a length whose square stays inside f64)"
+    );
     let e = PlaneUnderDisk::new(1.0, 1.0, -2.0, 0.5, 10.0).unwrap_err();
     assert_eq!(e.to_string(), "radiance Le = -2 is outside [0, ∞)");
     let e = PlaneUnderDisk::new(1.0, 1.0, 1.0, 1.2, 10.0).unwrap_err();
@@ -197,7 +200,10 @@ fn bad_named_scene_parameters_are_named() {
     let e = furnace_sphere(1.0, 1.0, 1.0).unwrap_err();
     assert_eq!(e.to_string(), "albedo ρ = 1 is outside [0, 1)");
     let e = furnace_box(DVec3::new(1.0, -1.0, 1.0), 1.0, 0.5).unwrap_err();
-    assert_eq!(e.to_string(), "box size y = -1 is outside (0, ∞)");
+    assert_eq!(
+        e.to_string(),
+        "box size y = -1 is outside [1e-100, 1e100] (a length whose square stays inside f64)"
+    );
     let e = split_sphere(
         1.0,
         Zone {

@@ -24,7 +24,7 @@ impl Receiver {
     pub fn new(albedo: f64, half_size: f64) -> SceneResult<Self> {
         Ok(Self {
             albedo: check::unit_interval("plane albedo ρ", albedo)?,
-            half_size: check::positive("plane half-size s", half_size)?,
+            half_size: check::length("plane half-size s", half_size)?,
         })
     }
 

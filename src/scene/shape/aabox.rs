@@ -18,9 +18,9 @@ impl AxisAlignedBox {
         let min = check::finite_vector("box corner min", min)?;
         let max = check::finite_vector("box corner max", max)?;
         let size = max - min;
-        check::positive("box size x", size.x)?;
-        check::positive("box size y", size.y)?;
-        check::positive("box size z", size.z)?;
+        check::length("box size x", size.x)?;
+        check::length("box size y", size.y)?;
+        check::length("box size z", size.z)?;
         let b = Self {
             min,
             max,
@@ -97,7 +97,10 @@ mod tests {
         }
         let e = AxisAlignedBox::new(DVec3::ZERO, DVec3::new(1.0, 0.0, 1.0), Orientation::Inward)
             .unwrap_err();
-        assert_eq!(e.to_string(), "box size y = 0 is outside (0, ∞)");
+        assert_eq!(
+            e.to_string(),
+            "box size y = 0 is outside [1e-100, 1e100] (a length whose square stays inside f64)"
+        );
         // A side whose face area overflows is refused, not a panic (found by the suite fuzz).
         let e = AxisAlignedBox::new(
             DVec3::ZERO,
@@ -105,6 +108,9 @@ mod tests {
             Orientation::Inward,
         )
         .unwrap_err();
-        assert_eq!(e.to_string(), "box face area x·y = inf is outside (0, ∞)");
+        assert_eq!(
+            e.to_string(),
+            "box size x = 1e308 is outside [1e-100, 1e100] (a length whose square stays inside f64)"
+        );
     }
 }

@@ -21,7 +21,7 @@ impl Disk {
     pub fn new(center: DVec3, normal: DVec3, radius: f64) -> SceneResult<Self> {
         let center = check::finite_vector("centre c", center)?;
         let normal = check::direction("normal n", normal)?;
-        let radius = check::positive("radius r", radius)?;
+        let radius = check::length("radius r", radius)?;
         Ok(Self {
             center,
             radius,

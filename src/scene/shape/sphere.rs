@@ -40,7 +40,7 @@ impl Sphere {
     ) -> SceneResult<Self> {
         Ok(Self {
             center: check::finite_vector("centre c", center)?,
-            radius: check::positive("radius R", radius)?,
+            radius: check::length("radius R", radius)?,
             axis: check::direction("cap axis", axis)?,
             cos_theta_max: check::within(
                 "cap cos θ_max",
@@ -179,7 +179,10 @@ mod tests {
     #[test]
     fn bad_parameters_are_named() {
         let e = Sphere::new(DVec3::ZERO, 0.0, Orientation::Inward).unwrap_err();
-        assert_eq!(e.to_string(), "radius R = 0 is outside (0, ∞)");
+        assert_eq!(
+            e.to_string(),
+            "radius R = 0 is outside [1e-100, 1e100] (a length whose square stays inside f64)"
+        );
         let e = Sphere::cap(DVec3::ZERO, 1.0, DVec3::Z, 1.5, Orientation::Inward).unwrap_err();
         assert_eq!(e.to_string(), "cap cos θ_max = 1.5 is outside [−1, 1)");
         let e = Sphere::new(DVec3::new(f64::NAN, 0.0, 0.0), 1.0, Orientation::Inward).unwrap_err();
