@@ -912,3 +912,70 @@ fn other_files_in_the_output_folder_are_carried_over() {
         stderr(&o)
     );
 }
+
+/// `--threads 16` under a 500 MB address-space limit panicked allocating a thread's
+/// stack (issue 10): it runs, or is refused with a message, never a panic.
+#[test]
+fn many_threads_under_an_address_space_limit_do_not_panic() {
+    let dir = scratch("threads");
+    file(&dir, "tiny.json", TINY);
+    let o = Command::new("sh")
+        .arg("-c")
+        .arg(format!(
+            "ulimit -v 500000 && exec {} run tiny.json --threads 16 --out out",
+            env!("CARGO_BIN_EXE_furnace")
+        ))
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    no_panic(&o);
+    let code = o.status.code();
+    assert!(
+        matches!(code, Some(0) | Some(2)),
+        "{code:?}: {}",
+        stderr(&o)
+    );
+    if code == Some(2) {
+        assert!(stderr(&o).contains("thread"), "{}", stderr(&o));
+    }
+}
+
+/// A job that will take long is announced before it samples, from a probe of a few
+/// samples (issue 10: albedo 0.999999 was accepted silently and 16 000 samples had not
+/// finished after 2 minutes), and Ctrl-C stops it inside its batch, at once.
+#[test]
+fn a_long_job_is_announced_and_sigterm_stops_it_inside_its_batch() {
+    let dir = scratch("long-job");
+    file(
+        &dir,
+        "slow.json",
+        r#"{"name": "slow", "seed": 1, "cases": [{"name": "furnace",
+        "scene": {"furnace_sphere": {"radius": 1.0, "le": 1.0, "albedo": 0.999999}},
+        "sensors": [{"radiance_meter": {"position": [0.2, -0.1, 0.3], "direction": [1, 2, -0.5]}}],
+        "estimators": ["path_bsdf"], "budget": {"samples": 16000}, "alpha": 1e-4}]}"#,
+    );
+    let child = spawn(&dir, &["run", "slow.json", "--out", "out"]);
+    std::thread::sleep(Duration::from_secs(2));
+    let stopped = Instant::now();
+    let killed = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let o = child.wait_with_output().unwrap();
+    // One path of ~10⁶ bounces is the longest a stop waits for (about a second here).
+    assert!(
+        stopped.elapsed() < Duration::from_secs(20),
+        "SIGTERM took {:?}",
+        stopped.elapsed()
+    );
+    no_panic(&o);
+    assert!(
+        stderr(&o)
+            .contains("furnace: warning: job furnace / radiance_meter[0] / path_bsdf will take"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
+    assert!(dir.join("out/report.json").exists());
+}

@@ -394,3 +394,81 @@ fn a_length_whose_square_leaves_f64_is_refused() {
         );
     }
 }
+
+/// Ctrl-C in the middle of a round (issue 10: "a round in progress is thrown away, up to
+/// half the work"): the engine folds each group of batches as it finishes, so what
+/// finished before the stop is kept (more samples than the last complete round), a batch
+/// running at the stop is abandoned at its next sample instead of finishing, and the job is
+/// reported interrupted.
+#[test]
+fn an_interrupted_round_keeps_the_batches_that_finished() {
+    use furnace::study::{drive, Budget, Job, Live, Stopped};
+    use std::sync::atomic::{AtomicU64, Ordering};
+    let suite = ResolvedSuite::from_text(BIAS_SUITE.into(), Path::new("bias.json")).unwrap();
+    let case = &suite.cases[0];
+    let expected = case.sensors[0].expected.clone();
+    let job = Job {
+        name: "interrupted",
+        scene: &case.scene,
+        sensor: case.sensors[0].sensor.as_ref(),
+        estimator: case.estimators[0].estimator.as_ref(),
+        expected: &expected,
+        budget: Budget::Samples(256 * 1000 * 2),
+        alpha: 1e-4,
+        replicas: 2,
+        batch_size: Some(1000),
+        seed: 7,
+    };
+    let plan = job.plan().unwrap();
+    // Rounds of 1, 1, 2, 4, …, 128 batches per replica: stop once 300 of the 512 batches
+    // have finished, inside the last round (batches 128..256 of each replica).
+    let finished = AtomicU64::new(0);
+    let stop = || finished.load(Ordering::SeqCst) >= 300;
+    let sampled = |_n: u64| {
+        finished.fetch_add(1, Ordering::SeqCst);
+    };
+    let mut live = Live::new(&job);
+    live.stop = &stop;
+    live.sampled = &sampled;
+    let out = drive(&job, &plan, &mut live, &|| 0.0).unwrap();
+    assert_eq!(out.stopped, Stopped::Interrupted);
+    let complete_rounds = plan.samples_in(out.batches) * 2;
+    assert_eq!(complete_rounds, 256_000);
+    assert!(
+        out.samples > complete_rounds && out.samples < 512_000,
+        "{} samples kept, {complete_rounds} in complete rounds",
+        out.samples
+    );
+    assert_eq!(out.samples % 1000, 0, "only whole batches are folded");
+    let pooled = out.pooled.as_ref().unwrap();
+    assert_eq!(pooled.values[0].total(), out.samples);
+}
+
+/// A batch answers a stop inside it: the flag is read before every sample.
+#[test]
+fn a_batch_is_abandoned_when_stopped_inside_it() {
+    use furnace::estimators::sample_batch_until;
+    use furnace::runner::Plan;
+    use std::sync::atomic::{AtomicU64, Ordering};
+    let suite = ResolvedSuite::from_text(BIAS_SUITE.into(), Path::new("bias.json")).unwrap();
+    let case = &suite.cases[0];
+    let plan = Plan {
+        batch_size: 100_000,
+        ..Plan::new(7, 100_000)
+    };
+    let checks = AtomicU64::new(0);
+    let stop = || checks.fetch_add(1, Ordering::SeqCst) >= 3;
+    let (scene, sensor, estimator) = (
+        &case.scene,
+        case.sensors[0].sensor.as_ref(),
+        case.estimators[0].estimator.as_ref(),
+    );
+    assert!(sample_batch_until(scene, sensor, estimator, &plan, 0, &stop).is_none());
+    assert_eq!(
+        checks.load(Ordering::SeqCst),
+        4,
+        "stopped after 3 of 100 000 samples"
+    );
+    let whole = sample_batch_until(scene, sensor, estimator, &plan, 0, &|| false).unwrap();
+    assert_eq!(whole.samples, 100_000);
+}

@@ -212,6 +212,16 @@ fn problems_found_when_resolving_name_the_field() {
     ));
     assert!(msg.contains("field `cases[0].expected`"), "{msg}");
     assert!(msg.contains("has no closed form"), "{msg}");
+    // A closed enclosure of albedo 1 keeps all its light: its walks never end (issue 10).
+    let msg = refusal(&with(
+        "{\"furnace_sphere\": {\"radius\": 1.0, \"le\": 1.0, \"albedo\": 0.5}}",
+        "{\"primitives\": {\"primitives\": [{\"shape\": {\"sphere\": {\"center\": [0,0,0], \"radius\": 2, \"inward\": true}}, \"material\": {\"lambertian\": {\"albedo\": 1.0}}, \"emission\": 1}], \"closed\": true}}",
+    ));
+    assert!(
+        msg.contains("field `cases[0].scene.primitives.closed`"),
+        "{msg}"
+    );
+    assert!(msg.contains("never ends"), "{msg}");
     // Given values must match the sensors.
     let msg = refusal(&with(
         "\"alpha\": 1e-4",

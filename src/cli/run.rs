@@ -41,7 +41,7 @@ pub(crate) fn stop_flag() -> Arc<AtomicBool> {
             }
             std::process::exit(130);
         }
-        let _ = writeln!(std::io::stderr(), "\nfurnace: interrupted; finishing the current batches and writing a partial report (Ctrl-C again to quit now)");
+        let _ = writeln!(std::io::stderr(), "\nfurnace: interrupted; abandoning the batches in flight and writing a partial report of the finished ones (Ctrl-C again to quit now)");
     });
     stop
 }

@@ -138,17 +138,41 @@ pub fn sample_batch(
     plan: &Plan,
     b: u64,
 ) -> BatchRecord {
+    sample_batch_until(scene, sensor, estimator, plan, b, &|| false)
+        .expect("a batch that is never stopped finishes")
+}
+
+/// Samples between checks of the stop flag inside a batch: every sample (one relaxed
+/// atomic load behind a call, against a path's hundreds of nanoseconds), so that even a
+/// batch of walks of 10⁶ bounces answers within one path.
+pub const STOP_CHECK_SAMPLES: u64 = 1;
+
+/// [`sample_batch`], abandoned (`None`) when `stop` turns true, which it reads every
+/// [`STOP_CHECK_SAMPLES`] samples: a batch of long walks (albedo 0.999999: 10⁶ bounces a
+/// path) answers Ctrl-C at once, not minutes later. An abandoned batch is never folded:
+/// a batch is the unit the seed derivation and the merges are defined on.
+pub fn sample_batch_until(
+    scene: &Scene,
+    sensor: &dyn Sensor,
+    estimator: &dyn Estimator,
+    plan: &Plan,
+    b: u64,
+    stop: &dyn Fn() -> bool,
+) -> Option<BatchRecord> {
     let (n, terms) = (sensor.measurements(), estimator.terms().max(1));
     let start = Instant::now();
     let mut rng = runner::batch_rng(plan.seed, b);
     let mut splats = Splats::new(n, terms);
     let samples = plan.batch_len(b);
-    for _ in 0..samples {
+    for i in 0..samples {
+        if i.is_multiple_of(STOP_CHECK_SAMPLES) && stop() {
+            return None;
+        }
         splats.begin();
         estimator.sample(scene, sensor, &mut rng, &mut splats);
         splats.end();
     }
-    Batch {
+    Some(Batch {
         index: b,
         samples,
         tally: BatchTally {
@@ -157,7 +181,7 @@ pub fn sample_batch(
             seconds: start.elapsed().as_secs_f64(),
             tails: splats.finish_tails(),
         },
-    }
+    })
 }
 
 /// Runs `plan` (deterministic for any thread count, see [`crate::runner`]): its batches

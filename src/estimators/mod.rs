@@ -26,7 +26,8 @@ mod walk;
 pub use directions::{BsdfSampling, DirectionSampler, UniformProjected};
 pub use emission::{sample_particle, Particle, ParticleOrigin};
 pub use estimate::{
-    estimate, sample_batch, BatchRecord, BatchTally, Diagnostic, Estimate, EstimateError,
+    estimate, sample_batch, sample_batch_until, BatchRecord, BatchTally, Diagnostic, Estimate,
+    EstimateError,
 };
 pub use estimator::{path_rng, Applicability, Estimator, MeasurementEstimator, PerMeasurement};
 pub use lights::EmitterSampling::{self, ByArea, BySolidAngle};

@@ -120,10 +120,25 @@ impl Walk {
             .collect()
     }
 
-    /// Why a walk might never end: neither roulette nor a depth limit in a closed scene.
+    /// Why a walk might never end in a closed scene: neither roulette nor a depth limit,
+    /// or every surface keeps all the light (albedo 1 at normal incidence) and the roulette
+    /// rule lets a path of unchanged throughput survive for sure (`q = min(1, β)` at β = 1).
     pub(crate) fn endless(&self, scene: &Scene) -> Option<String> {
-        (self.roulette.is_none() && self.max_depth.is_none() && scene.features().closed).then(|| {
-            "it has neither Russian roulette nor a depth limit, and the scene is closed: its paths would never end".to_string()
+        if self.max_depth.is_some() || !scene.features().closed {
+            return None;
+        }
+        let Some(rr) = &self.roulette else {
+            return Some("it has neither Russian roulette nor a depth limit, and the scene is closed: its paths would never end".to_string());
+        };
+        let lossless = scene
+            .primitives()
+            .iter()
+            .all(|p| p.bsdf.albedo(glam::DVec3::Z) >= 1.0);
+        (lossless && rr.rule.steady_survival(1.0) >= 1.0).then(|| {
+            format!(
+                "the scene is closed and every surface has albedo 1, so no light leaves (the answer is infinite) and with roulette {} a path never ends: give some surface an albedo below 1, or a depth limit",
+                rr.rule.name()
+            )
         })
     }
 }

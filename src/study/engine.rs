@@ -9,7 +9,7 @@
 //! same for any thread count and any split into shards.
 
 use super::{next_round, JobPlan, Stopped, StudyError};
-use crate::estimators::{sample_batch, BatchRecord, BatchTally, Estimate, Estimator};
+use crate::estimators::{sample_batch_until, BatchRecord, BatchTally, Estimate, Estimator};
 use crate::runner::{self, RunError, Tally};
 use crate::scene::Scene;
 use crate::sensors::Sensor;
@@ -106,27 +106,40 @@ impl Source for Live<'_> {
         // each other.
         let items = (from..to).flat_map(|b| (0..plan.replicas).map(move |r| (r, b)));
         let mut failed = None;
+        // A replica whose batch was abandoned mid-way (a stop inside it) folds none of its
+        // later batches: a replica's batches are folded in order, without gaps.
+        let mut broken = vec![false; plan.replicas as usize];
         let complete = runner::in_order(
             items,
             self.group(),
             |&(r, b)| {
-                let rec =
-                    sample_batch(self.scene, self.sensor, self.estimator, &plan.replica(r), b);
-                (self.sampled)(rec.samples);
+                let rec = sample_batch_until(
+                    self.scene,
+                    self.sensor,
+                    self.estimator,
+                    &plan.replica(r),
+                    b,
+                    self.stop,
+                );
+                if let Some(rec) = &rec {
+                    (self.sampled)(rec.samples);
+                }
                 rec
             },
-            |&(r, _), rec| {
-                if failed.is_none() {
+            |&(r, _), rec| match rec {
+                Some(rec) if failed.is_none() && !broken[r as usize] => {
                     if let Err(e) = fold(r, rec) {
                         failed = Some(e);
                     }
                 }
+                Some(_) => {}
+                None => broken[r as usize] = true,
             },
             self.stop,
         );
         match failed {
             Some(e) => Err(e),
-            None => Ok(complete),
+            None => Ok(complete && !broken.contains(&true)),
         }
     }
 }

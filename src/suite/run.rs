@@ -8,7 +8,9 @@ use super::resolve::{ResolvedCase, ResolvedSuite};
 use crate::estimators::Applicability;
 use crate::gate::{apply_family, CaseOutcome, FamilyStatement, JobLabels, RunFamily};
 use crate::runner::{seed, Shard};
-use crate::study::{drive, Job, JobPlan, Live, Source, Stopped, StudyError};
+use crate::study::{
+    drive, forecast, CostForecast, Job, JobPlan, Live, Source, Stopped, StudyError,
+};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 use thiserror::Error;
@@ -19,6 +21,8 @@ pub trait Observer: Sync {
     fn job_started(&self, _label: &str, _cap: u64) {}
     /// A batch of `samples` samples finished.
     fn sampled(&self, _samples: u64) {}
+    /// A job's cost, forecast from a probe before it samples (see [`crate::study::forecast`]).
+    fn job_forecast(&self, _label: &str, _forecast: &CostForecast) {}
     /// A job finished (or does not apply).
     fn job_finished(&self, _outcome: &CaseOutcome) {}
 }
@@ -215,6 +219,7 @@ pub fn run_suite(
             Applicability::Applies => {
                 let job = sj.job();
                 let plan = job.plan()?;
+                observer.job_forecast(&sj.name, &forecast(&job, &plan));
                 observer.job_started(&sj.name, plan.cap());
                 let job_start = Instant::now();
                 let clock = || job_start.elapsed().as_secs_f64();

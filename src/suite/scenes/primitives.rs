@@ -266,6 +266,24 @@ impl SceneRecipe for CustomScene {
                 check::non_negative(&at, "emission", le)?;
             }
         }
+        // A closed enclosure that keeps all its light has an infinite answer, and a walk
+        // in it never ends (the default roulette q = min(1, β) keeps every path of β = 1).
+        let lossless = |m: &MaterialSpec| match m {
+            MaterialSpec::Black => false,
+            MaterialSpec::Lambertian { albedo }
+            | MaterialSpec::OutgoingLobe { albedo, .. }
+            | MaterialSpec::ShadingNormal { albedo, .. } => *albedo >= 1.0,
+            MaterialSpec::Dielectric { .. } => true,
+        };
+        if self.closed
+            && !self.primitives.is_empty()
+            && self.primitives.iter().all(|p| lossless(&p.material))
+        {
+            return Err(FieldError::new(
+                at.key("closed"),
+                "a closed scene whose every surface has albedo 1 (or is a dielectric) keeps all its light: the answer is infinite and a path in it never ends; give some surface an albedo below 1, or open the scene (\"closed\": false)",
+            ));
+        }
         for (i, l) in self.lights.iter().enumerate() {
             let at = at.key("lights").index(i);
             match l {
