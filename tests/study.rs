@@ -472,3 +472,18 @@ fn a_batch_is_abandoned_when_stopped_inside_it() {
     let whole = sample_batch_until(scene, sensor, estimator, &plan, 0, &|| false).unwrap();
     assert_eq!(whole.samples, 100_000);
 }
+
+/// An emission whose answer leaves f64 (Le = 1e308 in a furnace of ρ = 0.5: L = 2e308)
+/// is refused naming the scene, not judged against ∞.
+#[test]
+fn an_answer_beyond_f64_is_refused() {
+    let text = BIAS_SUITE.replace(r#""le": 1.0"#, r#""le": 1e308"#);
+    let m = ResolvedSuite::from_text(text, Path::new("bias.json"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        m.contains("cases[0].scene.furnace_sphere")
+            && m.contains("is inf: it leaves the range of f64"),
+        "{m}"
+    );
+}

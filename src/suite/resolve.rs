@@ -144,6 +144,14 @@ fn resolve_case(index: usize, case: &Case) -> Result<ResolvedCase, FieldError> {
             ),
             (Expected::ClosedForm, None) => unreachable!("refused above"),
         };
+        if let Some((k, v)) = expected.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(FieldError::new(
+                scene_at.clone(),
+                format!(
+                    "the expected value of sensor {i}, measurement {k}, is {v}: it leaves the range of f64 (|x| < 1.8e308), so no estimate can be judged against it; scale the emission down"
+                ),
+            ));
+        }
         sensors.push(ResolvedSensor {
             kind: spec.name(),
             sensor: b.sensor,
