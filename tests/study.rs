@@ -487,3 +487,69 @@ fn an_answer_beyond_f64_is_refused() {
         "{m}"
     );
 }
+
+/// The issue's "exactly one landing, 11.31 ± 11.31, PASS" (issue 9): a light tracer onto
+/// a meter of radius 0.01 lands a handful of particles in 20 000 samples. Over seeds,
+/// every such run (one landing included) is inconclusive, saying how few contributed.
+#[test]
+fn one_landing_is_inconclusive_not_a_pass() {
+    let text = r#"{"name": "one", "cases": [{"name": "tiny meter",
+      "scene": {"plane_under_disk": {"radius": 0.5, "height": 1.5, "le": 2.0, "albedo": 0.7}},
+      "sensors": [{"irradiance_meter": {"primitive": 0, "region": {"disk": {"center": [0.3, 0.1, 0], "normal": [0, 0, 1], "radius": 0.01}}}}],
+      "estimators": ["particle_bsdf"], "budget": {"samples": 20000}, "alpha": 1e-4,
+      "sensitivity": {"relative_bias": 0.5}}]}"#;
+    let suite = ResolvedSuite::from_text(text.into(), Path::new("one.json")).unwrap();
+    let mut landings = Vec::new();
+    for seed in 1..=12 {
+        let run = run(&suite, seed, None);
+        let o = &run.outcomes[0];
+        assert_eq!(
+            o.verdict,
+            Verdict::Inconclusive,
+            "seed {seed}: {:?}",
+            o.reason
+        );
+        let reason = o.reason.as_deref().unwrap();
+        let k: u64 = reason
+            .split("only ")
+            .nth(1)
+            .and_then(|r| r.split(' ').next())
+            .and_then(|k| k.parse().ok())
+            .unwrap_or_else(|| panic!("seed {seed}: {reason}"));
+        assert!(reason.contains(&format!("only {k} of 20000 samples contributed")));
+        landings.push(k);
+    }
+    assert!(
+        landings.contains(&1),
+        "no seed landed exactly once: {landings:?}"
+    );
+}
+
+/// Under a sky (a disk light of radius 10⁴ at height 1, E = 0.6π(1 − 10⁻⁸) ≈ 1.885) a
+/// correct light tracer or NEE by area reaches the small meter through rare samples: read
+/// 3e-8 or 4e-4 against 1.885, they were "FAIL by 1.6e8 standard errors" (issue 9). Their
+/// sample variance rests on one or two values (skewness ≈ 100), so neither the t test nor
+/// Chebyshev's bound may use it: inconclusive. BSDF sampling sees the sky in every sample
+/// (a miss has probability 10⁻⁸): its constant πL lies within what a rare second value
+/// explains, and it passes.
+#[test]
+fn a_sky_reached_by_rare_samples_is_inconclusive_not_biased() {
+    let text = r#"{"name": "sky", "seed": 1, "cases": [{"name": "sky",
+      "scene": {"plane_under_disk": {"radius": 1e4, "height": 1.0, "le": 0.6, "albedo": 0.7, "half_size": 10.0}},
+      "sensors": [{"irradiance_meter": {"primitive": 0, "region": {"disk": {"center": [0, 0, 0], "normal": [0, 0, 1], "radius": 0.2}}}}],
+      "estimators": ["path_bsdf", "path_nee", "particle_connect", "particle_mis_power"],
+      "budget": {"samples": 20000}, "alpha": 1e-4, "sensitivity": {"relative_bias": 0.5, "power": 0.9}}]}"#;
+    let suite = ResolvedSuite::from_text(text.into(), Path::new("sky.json")).unwrap();
+    let run = run(&suite, 1, None);
+    let o = &run.outcomes;
+    assert_eq!(o[0].verdict, Verdict::Pass, "{:?}", o[0].reason);
+    for o in &o[1..] {
+        assert_eq!(
+            o.verdict,
+            Verdict::Inconclusive,
+            "{}: {:?}",
+            o.estimator,
+            o.reason
+        );
+    }
+}

@@ -159,6 +159,22 @@ pub struct Unjudged {
     /// Too few samples, or all equal but too few to call exact: nothing about this value
     /// can be concluded, whatever its deviation (a constant sample has no standard error).
     pub unusable: bool,
+    /// Whether the sample variance rests on enough values for Chebyshev's bound
+    /// ([`robust_t`]) to use it: `n/(g₂ + 3) ≥` [`FOUNDED_VARIANCE`].
+    pub founded: bool,
+}
+
+/// The fewest effective values, `n/(g₂ + 3)` (`g₂` the sample excess kurtosis), a sample
+/// variance must rest on before Chebyshev's bound may use it: the relative standard error
+/// of `s²` is `√((κ − 1)/n)`, `κ = g₂ + 3`, so 100 keeps it near 0.1. A sky dome sampled by
+/// area (skewness 135, `n/κ ≈ 1`) has its variance from one value, and a deviation of
+/// 6 600 such standard errors proves nothing.
+pub const FOUNDED_VARIANCE: f64 = 100.0;
+
+/// Whether `acc`'s variance rests on at least [`FOUNDED_VARIANCE`] effective values.
+fn variance_founded(acc: &crate::stats::Accumulator) -> bool {
+    let kappa = acc.excess_kurtosis() + 3.0;
+    kappa.is_finite() && acc.count() as f64 >= FOUNDED_VARIANCE * kappa.max(1.0)
 }
 
 impl Unjudged {
@@ -185,7 +201,7 @@ impl Unjudged {
         let light_side = self
             .skew_sign
             .is_some_and(|s| s != 0.0 && t.signum() == s.signum());
-        light_side || t.abs() >= robust_t(per_value_alpha)
+        light_side || (self.founded && t.abs() >= robust_t(per_value_alpha))
     }
 }
 
@@ -254,12 +270,15 @@ pub fn judge(
             .map(|k| &unjudged[k])
     };
     let per_value = alpha / expected.len().max(1) as f64;
-    // Rejections that stand: judged ones, and unjudged ones beyond the robust bound.
+    let rare = NormalityRule::default().at_level(per_value)?.rare_value;
+    // Rejections that stand: judged ones, and unjudged ones beyond the robust bound; not
+    // a constant sample within what a rare second value could explain.
     let standing: Vec<usize> = rejected
         .iter()
         .copied()
         .filter(|&i| {
             is_unjudged(i).is_none_or(|u| u.rejection_stands(tests[i].statistic, per_value))
+                && !within_a_rare_value(&est.values[i], expected[i], rare)
         })
         .collect();
     let name = |i: usize| {
@@ -282,7 +301,7 @@ pub fn judge(
         (Verdict::Fail, Some(misplaced_reason(&est)))
     } else if let Some(&worst) = standing.first() {
         let robust = match is_unjudged(worst) {
-            Some(u) if tests[worst].statistic.abs() >= robust_t(per_value) => format!(
+            Some(u) if u.founded && tests[worst].statistic.abs() >= robust_t(per_value) => format!(
                 " (the t test cannot judge this value — {} — but it lies {:.0} standard errors off, beyond Chebyshev's bound {:.0} at α/m, which needs no normal approximation)",
                 u.reason,
                 tests[worst].statistic.abs(),
@@ -348,6 +367,18 @@ pub fn judge(
         unjudged,
         estimate: Some(est),
     })
+}
+
+/// Whether a constant sample (all `n` values equal, to rounding) lies within `ε`
+/// (relative) of the expected value: `n` equal samples rule out a second value only of
+/// probability ≥ `ε` (the normality rule's `rare_value`), and one of smaller probability
+/// `p` moves the mean by `p·(v₂ − v₁)`: a zero, by up to `ε` of the value. (Under a sky of
+/// radius 10⁴ at height 1 a cosine-sampled ray misses it with probability 10⁻⁸: 20 000
+/// samples all read `πL`, the answer `πL(1 − 10⁻⁸)`.)
+fn within_a_rare_value(acc: &crate::stats::Accumulator, expected: f64, rare: f64) -> bool {
+    let x = acc.mean();
+    let constant = acc.is_constant() || acc.std_dev() <= ROUNDING_TOLERANCE * x.abs();
+    constant && (x - expected).abs() <= rare * x.abs().max(expected.abs())
 }
 
 /// No sample came within [`REACH`] of the expected value's magnitude.
@@ -481,6 +512,7 @@ fn unjudged_values(
                 reason,
                 skew_sign: None,
                 unusable: true,
+                founded: false,
             });
             continue;
         }
@@ -512,6 +544,7 @@ fn unjudged_values(
                 reason,
                 skew_sign,
                 unusable,
+                founded: variance_founded(acc),
             });
         }
     }

@@ -194,7 +194,15 @@ impl CaseOutcome {
         out.time_per_sample = Some(t);
         let est_clean = est.non_finite() == 0 && est.misplaced == 0;
         match judge(est, job.expected, job.alpha, sensitivity) {
-            Ok(g) => {
+            Ok(mut g) => {
+                let mut unstable = false;
+                if g.verdict == Verdict::Pass {
+                    if let Some(why) = replicas_disagree(&sampled.replica_values, job.alpha) {
+                        g.verdict = Verdict::Inconclusive;
+                        g.reason = Some(why);
+                        unstable = true;
+                    }
+                }
                 out.verdict = g.verdict;
                 out.reason = g.reason.clone();
                 out.p_value = g.p_value;
@@ -202,6 +210,7 @@ impl CaseOutcome {
                 out.tested = if est_clean && g.standing > 0 {
                     Some(true)
                 } else if est_clean
+                    && !unstable
                     && g.unjudged.is_empty()
                     && g.power.is_some_and(|p| p.achieved.is_some())
                 {
@@ -270,5 +279,62 @@ impl CaseOutcome {
             }
         }
         out
+    }
+}
+
+/// Why a pass is not one when its replicas disagree on the variance: Layard's (1973)
+/// kurtosis-robust test of equal variances over each value's replicas, Holm at `alpha`
+/// over the values ([`crate::stats::replica_variances_agree`]). Replicas that estimate one
+/// variance agree but for a false alarm at `alpha`; ones that do not (a variance that
+/// grows with the sample, as an infinite one does) make the pooled interval invalid.
+/// `None` when they agree, or cannot be tested (fewer than 2 replicas, a constant one).
+fn replicas_disagree(replicas: &[Vec<crate::stats::Accumulator>], alpha: f64) -> Option<String> {
+    use crate::stats::{correct, replica_variances_agree, Correction};
+    let values = replicas.first()?.len();
+    let mut tests = Vec::new();
+    for i in 0..values {
+        let of_value: Vec<_> = replicas.iter().filter_map(|r| r.get(i).copied()).collect();
+        if let Ok(t) = replica_variances_agree(&of_value, alpha, None) {
+            tests.push((i, t));
+        }
+    }
+    let p: Vec<f64> = tests.iter().map(|(_, t)| t.p_value).collect();
+    let corrected = correct(&p, alpha, Correction::Holm).ok()?;
+    let worst = (0..tests.len())
+        .filter(|&k| corrected.rejected[k])
+        .min_by(|&a, &b| p[a].total_cmp(&p[b]))?;
+    let (i, t) = &tests[worst];
+    Some(format!(
+        "no value rejected, but the {} replicas disagree on the variance of value {i} (Layard's test: χ² = {:.1} on {} degrees of freedom, p = {:.2e} < α = {alpha:e}; largest over smallest replica variance {:.2}): the sample variance is not stable, so the interval is not valid (a heavy tail, or too few samples per replica; more samples per replica settle it)",
+        replicas.len(),
+        t.statistic,
+        t.dof,
+        t.p_value,
+        t.spread
+    ))
+}
+
+#[cfg(test)]
+mod replica_tests {
+    use super::replicas_disagree;
+    use crate::stats::Accumulator;
+    use rand::{RngExt, SeedableRng};
+
+    fn replica(seed: u64, scale: f64) -> Vec<Accumulator> {
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
+        vec![(0..4000).map(|_| scale * rng.random::<f64>()).collect()]
+    }
+
+    /// Replicas of one variance agree; one replica of twice the spread is caught, and
+    /// the reason says what settles it.
+    #[test]
+    fn replicas_of_unequal_variance_are_caught() {
+        let same: Vec<_> = (0..8).map(|r| replica(r, 1.0)).collect();
+        assert_eq!(replicas_disagree(&same, 1e-4), None);
+        let mut odd = same.clone();
+        odd[3] = replica(3, 2.0);
+        let why = replicas_disagree(&odd, 1e-4).expect("a replica of 4× the variance");
+        assert!(why.contains("replicas disagree on the variance of value 0"), "{why}");
+        assert_eq!(replicas_disagree(&same[..1], 1e-4), None, "one replica: no test");
     }
 }

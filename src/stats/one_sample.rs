@@ -127,12 +127,13 @@ impl fmt::Display for OneSampleResult {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "estimate {} ± {} ({} CI [{}, {}], n = {}) vs expected {}: ",
+            "estimate {} ± {} ({} CI [{}, {}]; standard error {}, n = {}) vs expected {}: ",
             sig(self.estimate, 6),
-            sig(self.std_error, 2),
+            sig(0.5 * (self.ci_high - self.ci_low), 2),
             percent(1.0 - self.alpha),
             sig(self.ci_low, 6),
             sig(self.ci_high, 6),
+            sig(self.std_error, 2),
             self.count,
             sig(self.expected, 6),
         )?;

@@ -248,11 +248,18 @@ fn pool<'r>(replicas: impl Iterator<Item = &'r BatchTally>) -> Option<BatchTally
     pooled
 }
 
+/// Sensors of at most this many values (measurements × terms) keep each replica's values
+/// for the check that the replicas' variances agree.
+pub const REPLICA_CHECK_VALUES: usize = 16;
+
 /// What the engine sampled for a job.
 #[derive(Clone, Debug)]
 pub struct Sampled {
     /// Every replica pooled; `None` when nothing was sampled.
     pub pooled: Option<BatchTally>,
+    /// Each replica's values (replica-major), when there are ≥ 2 replicas and at most
+    /// [`REPLICA_CHECK_VALUES`] values; empty otherwise.
+    pub replica_values: Vec<Vec<Accumulator>>,
     pub samples: u64,
     /// Batches per replica in the last complete round.
     pub batches: u64,
@@ -331,6 +338,21 @@ pub fn drive(
     };
     let curve = curve(plan, &replicas, done, expected);
     let samples = replicas.iter().map(|r| r.samples).sum();
+    // Each replica's own values, for the check that their variances agree (a sensor of a
+    // few measurements; a camera's pixels are judged on the pooled tally alone).
+    let replica_values = if replicas.len() >= 2
+        && replicas.iter().all(|r| {
+            r.tally
+                .as_ref()
+                .is_some_and(|t| t.values.len() <= REPLICA_CHECK_VALUES)
+        }) {
+        replicas
+            .iter()
+            .filter_map(|r| r.tally.as_ref().map(|t| t.values.clone()))
+            .collect()
+    } else {
+        Vec::new()
+    };
     // Pooled in replica order, each replica's tally dropped as soon as it is merged.
     let mut pooled: Option<BatchTally> = None;
     for t in replicas.into_iter().filter_map(|r| r.tally) {
@@ -341,6 +363,7 @@ pub fn drive(
     }
     Ok(Sampled {
         pooled,
+        replica_values,
         samples,
         batches: done,
         stopped,

@@ -53,6 +53,10 @@ fn ks(p: &[f64]) -> KsResult {
     ks_uniform(p).unwrap()
 }
 
+/// Tests of correct estimators at the per-gate α in this file: the one KS test of the
+/// correct estimator's p-values (the planted sibling's is not of a correct one).
+pub const GATES: usize = 1;
+
 #[test]
 fn p_values_of_a_correct_estimator_are_uniform_and_the_calibration_can_fail() {
     let a = alpha();

@@ -64,6 +64,10 @@ impl MeasurementEstimator for MyDirectLighting {
     }
 }
 
+/// Gates of correct estimators in this file (one camera gate; its 16 pixels share it
+/// under Holm), counted by `family::the_family_fits_its_bound`.
+pub const GATES: usize = 1;
+
 #[test]
 fn a_renderer_author_gates_a_camera_against_its_closed_form() {
     // A disk of radius 0.5 at height 1.5 with L0 = 2 over a plane of albedo 0.7; a 4×4

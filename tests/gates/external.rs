@@ -94,8 +94,18 @@ fn gate_my_tracer(case: &Case) {
     );
 }
 
+/// The cases the renderer author's tracer is gated on: each one gate of a correct
+/// estimator (counted by `family::the_family_fits_its_bound`).
+pub fn external_cases() -> Vec<Case> {
+    vec![
+        furnace_sphere_cases()[1].clone(),
+        split_sphere_cases()[2].clone(),
+    ]
+}
+
 #[test]
 fn a_renderer_authors_integrator_through_the_public_api() {
-    gate_my_tracer(&furnace_sphere_cases()[1]);
-    gate_my_tracer(&split_sphere_cases()[2]);
+    for case in &external_cases() {
+        gate_my_tracer(case);
+    }
 }
