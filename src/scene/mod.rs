@@ -21,6 +21,8 @@ mod features_tests;
 pub(crate) mod radiosity;
 #[cfg(test)]
 mod self_intersection_tests;
+#[cfg(test)]
+mod visibility_tests;
 
 pub use builder::SceneBuilder;
 pub use error::{SceneError, SceneResult};

@@ -5,7 +5,7 @@
 //! Binder, Ray Tracing Gems 2019, ch. 6). Because hit points are re-projected onto their
 //! surface, `ε` does not depend on where the ray that found the point came from.
 
-use super::shape::{ShapeHit, ShapePoint};
+use super::shape::{max_abs, offset_bound, ShapeHit, ShapePoint};
 use crate::space::Ray;
 use glam::DVec3;
 
@@ -42,12 +42,17 @@ impl SurfacePoint {
 
     /// The origin offset to the side of the surface that `direction` leaves into.
     fn offset_origin(&self, direction: DVec3) -> DVec3 {
+        self.offset_by(direction, self.error)
+    }
+
+    /// The point moved by `offset` along `±normal`, to the side `direction` leaves into.
+    fn offset_by(&self, direction: DVec3, offset: f64) -> DVec3 {
         let side = if self.normal.dot(direction) >= 0.0 {
             1.0
         } else {
             -1.0
         };
-        self.point + (side * self.error) * self.normal
+        self.point + (side * offset) * self.normal
     }
 
     /// A ray leaving the surface along `direction` (normalised here, before the side is
@@ -66,9 +71,17 @@ impl SurfacePoint {
     /// The ray runs from the offset origin straight to the offset end (not parallel to
     /// `target − self`): aimed from the un-offset point, a ray whose origin offset exceeds
     /// the target's would cross the target's surface before `t_max`.
+    ///
+    /// The end is offset by the larger of the target's own error bound and the rounding
+    /// of the segment itself, [`offset_bound`] of `|o|∞ + |y − x|`: the target's surface is
+    /// found along the ray at a `t` computed from the ray's origin, whose error grows with
+    /// the origin's coordinates and the distance travelled, not with the target's
+    /// coordinates. (A receiver of radius 1e-3 at the origin, seen from a wall 1 away,
+    /// has an error bound of 1e-17 and hid itself from 9–23 % of connections; issue 11.)
     pub fn spawn_to(&self, target: &SurfacePoint) -> (Ray, f64) {
         let ray = self.spawn(target.point - self.point);
-        let end = target.offset_origin(-ray.direction);
+        let segment = offset_bound(max_abs(ray.origin) + (target.point - self.point).length());
+        let end = target.offset_by(-ray.direction, target.error.max(segment));
         let d = end - ray.origin;
         let t_max = d.length();
         if t_max == 0.0 || t_max.is_nan() {
