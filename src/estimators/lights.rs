@@ -20,9 +20,14 @@ pub enum EmitterSampling {
     /// (Veach 1997, §4.2.3).
     #[default]
     ByArea,
-    /// Uniform in the solid angle of the shape's bounding cone where it has one (a
-    /// sphere seen from outside: exact; a disk: the cone of its bounding sphere), by
-    /// area elsewhere (pbrt-v4, §6.2).
+    /// Uniform in the solid angle the shape subtends where it offers that exactly
+    /// ([`Shape::solid_angle_sampler`]: a rectangle by Ureña, Fajardo & King, EGSR 2013;
+    /// a triangle, or a parallelogram as two, by Arvo, SIGGRAPH 1995), else in its
+    /// bounding cone where it has one (a sphere seen from outside: exact; a disk: the
+    /// cone of its bounding sphere), by area elsewhere (pbrt-v4, §6.2). With the weight
+    /// `f cos θx / p_σ = f cos θx Ω` bounded, next-event estimation onto walls that meet
+    /// at an edge keeps a finite variance (by area, `1/d²` near the edge makes it
+    /// infinite).
     BySolidAngle,
 }
 
@@ -32,20 +37,26 @@ impl EmitterSampling {
     pub fn sample(&self, shape: &dyn Shape, from: DVec3, u: DVec2) -> Option<(ShapePoint, f64)> {
         match self {
             EmitterSampling::ByArea => by_area_sample(shape, from, u),
-            EmitterSampling::BySolidAngle => match shape.bounding_cone(from) {
-                Some(cone) => {
-                    let s = cone.sample(u)?;
-                    let hit = shape.intersect(
-                        &Ray {
-                            origin: from,
-                            direction: s.value,
-                        },
-                        f64::INFINITY,
-                    )?;
-                    Some((hit.at, s.pdf))
+            EmitterSampling::BySolidAngle => {
+                if let Some(exact) = shape.solid_angle_sampler(from) {
+                    let s = exact.sample_point(u)?;
+                    return Some((shape.project(s.value), s.pdf));
                 }
-                None => by_area_sample(shape, from, u),
-            },
+                match shape.bounding_cone(from) {
+                    Some(cone) => {
+                        let s = cone.sample(u)?;
+                        let hit = shape.intersect(
+                            &Ray {
+                                origin: from,
+                                direction: s.value,
+                            },
+                            f64::INFINITY,
+                        )?;
+                        Some((hit.at, s.pdf))
+                    }
+                    None => by_area_sample(shape, from, u),
+                }
+            }
         }
     }
 
@@ -53,10 +64,16 @@ impl EmitterSampling {
     pub fn pdf(&self, shape: &dyn Shape, from: DVec3, point: DVec3, normal: DVec3) -> f64 {
         match self {
             EmitterSampling::ByArea => by_area_pdf(shape, from, point, normal),
-            EmitterSampling::BySolidAngle => match shape.bounding_cone(from) {
-                Some(cone) => cone.pdf(&(point - from).normalize()),
-                None => by_area_pdf(shape, from, point, normal),
-            },
+            EmitterSampling::BySolidAngle => {
+                let w = (point - from).normalize();
+                if let Some(exact) = shape.solid_angle_sampler(from) {
+                    return exact.pdf(&w);
+                }
+                match shape.bounding_cone(from) {
+                    Some(cone) => cone.pdf(&w),
+                    None => by_area_pdf(shape, from, point, normal),
+                }
+            }
         }
     }
 

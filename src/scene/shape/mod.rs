@@ -18,7 +18,7 @@ pub use parallelogram::Parallelogram;
 pub use sphere::Sphere;
 pub use triangle::Triangle;
 
-use crate::space::sample::SphereSolidAngle;
+use crate::space::sample::{SphereSolidAngle, Subtended};
 use crate::space::Ray;
 use glam::{DVec2, DVec3};
 use std::fmt::Debug;
@@ -80,6 +80,13 @@ pub trait Shape: Send + Sync + Debug {
     /// shape carries nothing: Shirley, Wang & Zimmerman, TOG 15(1), 1996). `None` where
     /// the shape offers none (the default; or `from` is inside its bounding sphere).
     fn bounding_cone(&self, _from: DVec3) -> Option<SphereSolidAngle> {
+        None
+    }
+    /// Uniform sampling of the solid angle the shape subtends at `from`, where it offers
+    /// it exactly (every direction hits the shape; density `1/Ω`): rectangles,
+    /// parallelograms and triangles. `None` where the shape offers none (the default), or
+    /// from points where the sampler does not hold (see each shape).
+    fn solid_angle_sampler(&self, _from: DVec3) -> Option<Subtended> {
         None
     }
     /// Short name for reports.

@@ -4,7 +4,9 @@ use super::plane::Plane;
 use super::{max_abs, Shape, ShapeHit, ShapePoint};
 use crate::scene::check;
 use crate::scene::error::SceneResult;
-use crate::space::sample::{UniformParallelogram, Warp};
+use crate::space::sample::{
+    SphericalParallelogram, SphericalRectangle, Subtended, UniformParallelogram, Warp,
+};
 use crate::space::Ray;
 use glam::{DVec2, DVec3};
 
@@ -72,6 +74,11 @@ impl Parallelogram {
         [p, p + self.e1, p + self.e1 + self.e2, p + self.e2]
     }
 
+    /// Whether the edges are perpendicular (to 1e-12 relative): a rectangle.
+    pub fn is_rectangle(&self) -> bool {
+        self.e1.dot(self.e2).abs() <= 1e-12 * self.e1.length() * self.e2.length()
+    }
+
     /// Parameters `(a, b)` of a point in the plane.
     pub fn coordinates(&self, p: DVec3) -> DVec2 {
         let d = p - self.corner;
@@ -109,6 +116,20 @@ impl Shape for Parallelogram {
         };
         let p = warp.sample(u).map_or(self.corner, |s| s.value);
         self.project(p)
+    }
+
+    /// A rectangle (edges perpendicular to 1e-12) by Ureña, Fajardo & King's spherical
+    /// rectangle; any other parallelogram as two spherical triangles (Arvo). `None` from
+    /// within rounding of the plane, or where the solid angle is too small for the map
+    /// (a rectangle below ~1e-9 sr, a triangle below [`crate::space::sample::MIN_TRIANGLE_SOLID_ANGLE`]):
+    /// there sampling by area serves.
+    fn solid_angle_sampler(&self, from: DVec3) -> Option<Subtended> {
+        if self.is_rectangle() {
+            SphericalRectangle::new(from, self.corner, self.e1, self.e2).map(Subtended::Rectangle)
+        } else {
+            SphericalParallelogram::new(from, self.corner, self.e1, self.e2)
+                .map(Subtended::Parallelogram)
+        }
     }
 
     fn name(&self) -> &'static str {

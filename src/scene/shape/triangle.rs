@@ -4,7 +4,7 @@ use super::plane::Plane;
 use super::{max_abs, Shape, ShapeHit, ShapePoint};
 use crate::scene::check;
 use crate::scene::error::SceneResult;
-use crate::space::sample::sample_uniform_triangle;
+use crate::space::sample::{sample_uniform_triangle, SphericalTriangle, Subtended};
 use crate::space::Ray;
 use glam::{DVec2, DVec3};
 
@@ -80,6 +80,12 @@ impl Shape for Triangle {
     fn sample_area(&self, u: DVec2) -> ShapePoint {
         let b = sample_uniform_triangle(u);
         self.project(b.x * self.v[0] + b.y * self.v[1] + b.z * self.v[2])
+    }
+
+    /// Arvo's spherical triangle; `None` from within rounding of the plane or below
+    /// [`crate::space::sample::MIN_TRIANGLE_SOLID_ANGLE`] (sample by area there).
+    fn solid_angle_sampler(&self, from: DVec3) -> Option<Subtended> {
+        SphericalTriangle::new(from, self.v[0], self.v[1], self.v[2]).map(Subtended::Triangle)
     }
 
     fn name(&self) -> &'static str {

@@ -11,6 +11,9 @@ mod disk;
 mod hemisphere;
 mod polygon;
 mod sphere;
+mod spherical_rectangle;
+mod spherical_triangle;
+mod subtended;
 
 pub use cone::{sample_uniform_cone, uniform_cone_pdf, SphereSolidAngle, UniformCone};
 pub use disk::{sample_uniform_disk_concentric, UniformDisk};
@@ -20,6 +23,9 @@ pub use hemisphere::{
 };
 pub use polygon::{sample_uniform_triangle, UniformParallelogram, UniformTriangle};
 pub use sphere::{sample_uniform_sphere, uniform_sphere_pdf, UniformSphere};
+pub use spherical_rectangle::{triangle_solid_angle, SphericalRectangle};
+pub use spherical_triangle::{SphericalParallelogram, SphericalTriangle, MIN_TRIANGLE_SOLID_ANGLE};
+pub use subtended::{Subtended, SubtendedPoints};
 
 use super::Measure;
 use glam::DVec2;
