@@ -1,7 +1,8 @@
 //! Flag rates of the heavy-tail diagnostic (`stats::TailSketch::diagnose`) on real
 //! estimators: the furnace box's known infinite-variance pairs (next-event estimation by
-//! area and by solid angle on a radiance meter; light tracing with connections onto a
-//! wall) against finite-variance ones, with the plain t test's false-FAIL rate before and
+//! area on a radiance meter and on a wall; light tracing with connections onto a wall)
+//! against finite-variance ones (next-event estimation by solid angle, whose weight
+//! `f cos θx Ω` is bounded, among them), with the plain t test's false-FAIL rate before and
 //! after making flagged runs inconclusive.
 //!
 //! `cargo run --release --example tail_calibration -- [SEEDS] [N] [K]` (defaults 100,
@@ -55,7 +56,21 @@ fn main() {
             Box::new(PathTracer::nee().with_emitter_sampling(BySolidAngle)),
             &meter,
             l,
+            false,
+        ),
+        (
+            "PT nee, wall",
+            Box::new(PathTracer::nee()),
+            &irradiance,
+            PI * l,
             true,
+        ),
+        (
+            "PT nee-sa, wall",
+            Box::new(PathTracer::nee().with_emitter_sampling(BySolidAngle)),
+            &irradiance,
+            PI * l,
+            false,
         ),
         (
             "LT connect, wall",

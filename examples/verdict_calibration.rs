@@ -9,7 +9,7 @@
 //! sensitivity of 50 % (so that power does not enter: the counts are about validity).
 
 use furnace::estimators::{
-    ConstantSurvival, Estimator, ParticleTracer, PathTracer, RussianRoulette,
+    BySolidAngle, ConstantSurvival, Estimator, ParticleTracer, PathTracer, RussianRoulette,
 };
 use furnace::gate::{check_estimator, GateConfig, GateReport, Sensitivity, Verdict};
 use furnace::runner::Plan;
@@ -162,6 +162,36 @@ fn main() {
             samples: 65_536,
             seeds,
             heavy: true,
+        },
+        Case {
+            name: "box: PT nee (area), wall, 65 536",
+            scene: boxed.scene(),
+            sensor: &box_wall,
+            estimator: Box::new(PathTracer::nee()),
+            expected: vec![PI * lb],
+            samples: 65_536,
+            seeds,
+            heavy: true,
+        },
+        Case {
+            name: "box: PT nee-sa (solid angle), radiance, 65 536",
+            scene: boxed.scene(),
+            sensor: &box_meter,
+            estimator: Box::new(PathTracer::nee().with_emitter_sampling(BySolidAngle)),
+            expected: vec![lb],
+            samples: 65_536,
+            seeds,
+            heavy: false,
+        },
+        Case {
+            name: "box: PT nee-sa (solid angle), wall, 65 536",
+            scene: boxed.scene(),
+            sensor: &box_wall,
+            estimator: Box::new(PathTracer::nee().with_emitter_sampling(BySolidAngle)),
+            expected: vec![PI * lb],
+            samples: 65_536,
+            seeds,
+            heavy: false,
         },
         Case {
             name: "box: LT connect, wall, 65 536",

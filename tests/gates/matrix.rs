@@ -177,13 +177,18 @@ pub const INFINITE_VARIANCE_SAMPLES: u64 = 65_536;
 /// at distance `s` from the edge and `y` on the other wall, `G = cos θx cos θy / d²`
 /// grows like `1/d²`, the second moment of `G/p_A` given `x` like `1/s²`, and its mean
 /// over vertices `x` that reach every distance from the edge (all bounces do) diverges.
+/// (Next-event estimation by solid angle samples the walls as spherical rectangles, with
+/// the bounded weight `f cos θx Ω`, and is gated like the others: 100/100 seeds PASS at
+/// 65 536 samples, tail index k̂ median 0.36 (radiance) and −0.13 (wall), where by area it
+/// was 91/100 and 100/100 INCONCLUSIVE; `examples/verdict_calibration.rs`,
+/// `examples/tail_calibration.rs`.)
 const BOX_EDGE_VARIANCE: &str = "infinite variance: sampling by area the walls of a box, which meet at edges, gives G/p_A a second moment growing as 1/s² at distance s from an edge (the t test's level and power need a finite variance)";
 
 pub fn exception(case: &Case, short: &str) -> Option<Exception> {
     let in_box = case.scene_name.starts_with("furnace box");
     let connects_to_wall = in_box && !case.sensor.deltas().position;
     match short {
-        "PT nee" | "PT nee-sa" if in_box => Some(Exception::InfiniteVariance(BOX_EDGE_VARIANCE)),
+        "PT nee" if in_box => Some(Exception::InfiniteVariance(BOX_EDGE_VARIANCE)),
         "LT connect" if connects_to_wall => Some(Exception::InfiniteVariance(BOX_EDGE_VARIANCE)),
         _ => None,
     }
