@@ -51,6 +51,42 @@ fn check_sampler_passes_a_shipped_sampler_and_fails_its_planted_sibling() {
     );
 }
 
+/// The solid-angle samplers of rectangles, triangles and parallelograms pass all three
+/// checks; their planted siblings (the small-rectangle solid angle, the area density kept)
+/// fail, with a picture.
+#[test]
+fn check_sampler_passes_the_spherical_polygons_and_fails_their_planted_siblings() {
+    let dir = scratch("check-sampler-spherical");
+    for name in [
+        "spherical-rectangle",
+        "spherical-triangle",
+        "spherical-parallelogram",
+    ] {
+        let o = furnace(&dir, &["check-sampler", name, "--pictures", "pics"]);
+        let out = stdout(&o);
+        assert_eq!(o.status.code(), Some(0), "{out}{}", stderr(&o));
+        assert!(out.starts_with(&format!("{name}: PASS")), "{out}");
+        for check in [
+            "chi-square: PASS",
+            "normalisation: PASS",
+            "pdf consistency: PASS",
+        ] {
+            assert!(out.contains(check), "{out}");
+        }
+    }
+    for name in [
+        "planted-spherical-rectangle-planar-solid-angle",
+        "planted-spherical-triangle-area-pdf",
+    ] {
+        let o = furnace(&dir, &["check-sampler", name, "--pictures", "pics"]);
+        let out = stdout(&o);
+        assert_eq!(o.status.code(), Some(1), "{out}{}", stderr(&o));
+        assert!(out.starts_with(&format!("{name}: FAIL")), "{out}");
+        assert!(out.contains("chi-square: FAIL"), "{out}");
+        assert!(dir.join(format!("pics/{name}.svg")).exists(), "{out}");
+    }
+}
+
 #[test]
 fn check_bsdf_passes_shading_normals_and_fails_the_adjoint_without_their_factor() {
     let dir = scratch("check-bsdf");

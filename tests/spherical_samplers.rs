@@ -12,7 +12,7 @@
 
 mod warp_check;
 
-use furnace::components::planted::PdfFactor;
+use furnace::components::planted::{AreaDensityInstead, PdfFactor};
 use furnace::components::{
     CheckKind, ComponentReport, Domain, LightCheck, LightSampling, SamplerCheck, Verdict,
 };
@@ -180,28 +180,6 @@ fn every_spherical_sampler_fits_integrates_to_one_and_returns_its_pdf() {
     }
 }
 
-/// A sampler paired with a density other than its own (returned and evaluated).
-struct WrongPdf<W, F> {
-    warp: W,
-    pdf: F,
-}
-
-impl<W: Warp<Value = DVec3>, F: Fn(&DVec3) -> f64> Warp for WrongPdf<W, F> {
-    type Value = DVec3;
-    fn measure(&self) -> Measure {
-        self.warp.measure()
-    }
-    fn sample(&self, u: DVec2) -> Option<Sampled<DVec3>> {
-        self.warp.sample(u).map(|mut s| {
-            s.pdf = (self.pdf)(&s.value);
-            s
-        })
-    }
-    fn pdf(&self, w: &DVec3) -> f64 {
-        (self.pdf)(w)
-    }
-}
-
 /// The solid angle of a rectangle of area `A` taken as `A |cos θ| / d²` at its centre (the
 /// small-rectangle approximation): off by a factor that grows with the rectangle.
 fn planar_solid_angle(shape: &Parallelogram, from: DVec3) -> f64 {
@@ -263,9 +241,9 @@ fn wrong_cases() -> Vec<Case> {
         },
         Case {
             name: "spherical triangle with the area density 1/A",
-            warp: Box::new(WrongPdf {
+            warp: Box::new(AreaDensityInstead {
                 warp: points(&t, t.normal(), FROM),
-                pdf: move |_: &DVec3| 1.0 / area,
+                area,
             }),
             domain: domain_of_triangle(&t),
         },

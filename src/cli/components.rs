@@ -3,12 +3,15 @@
 //! so that a user sees what a pass and a failure look like (verdicts, worst cells,
 //! pictures) before checking their own.
 
-use crate::components::planted::{BsdfDefect, HalfDomain, PdfFactor, PlantedBsdf};
+use crate::components::planted::{
+    AreaDensityInstead, BsdfDefect, HalfDomain, PdfFactor, PlantedBsdf,
+};
 use crate::components::{BsdfCheck, ComponentReport, Domain, Pictures, SamplerCheck, Verdict};
 use crate::scene::bsdf::{Bsdf, Lambertian, OutgoingLobe, ShadingNormalLambertian};
+use crate::scene::shape::{Parallelogram, Shape, Triangle};
 use crate::space::sample::{
-    CosineHemisphere, SphereSolidAngle, UniformCone, UniformDisk, UniformHemisphere,
-    UniformParallelogram, UniformSphere, UniformTriangle, Warp,
+    CosineHemisphere, SphereSolidAngle, SubtendedPoints, UniformCone, UniformDisk,
+    UniformHemisphere, UniformParallelogram, UniformSphere, UniformTriangle, Warp,
 };
 use glam::DVec3;
 use std::path::{Path, PathBuf};
@@ -29,6 +32,64 @@ fn disk() -> UniformDisk {
         normal: DVec3::new(0.3, 0.5, -0.8).normalize(),
         radius: 0.75,
     }
+}
+
+/// Where the spherical polygons are seen from.
+const SEEN_FROM: DVec3 = DVec3::new(0.3, -0.2, 0.1);
+
+/// A rectangle (perpendicular edges) above [`SEEN_FROM`].
+fn rectangle() -> Parallelogram {
+    Parallelogram::new(
+        DVec3::new(-0.6, 0.4, 1.3),
+        DVec3::new(2.0, 0.5, 0.0),
+        DVec3::new(-0.3, 1.2, 0.9),
+    )
+    .expect("a valid rectangle")
+}
+
+/// A parallelogram that is not a rectangle.
+fn skewed() -> Parallelogram {
+    Parallelogram::new(
+        DVec3::new(-0.5, 0.2, 1.0),
+        DVec3::new(2.0, 0.1, -0.3),
+        DVec3::new(0.7, 1.2, 0.4),
+    )
+    .expect("a valid parallelogram")
+}
+
+fn triangle() -> Triangle {
+    Triangle::new(
+        DVec3::new(0.2, 0.1, 1.3),
+        DVec3::new(1.7, 0.4, 0.8),
+        DVec3::new(0.5, 1.9, 1.6),
+    )
+    .expect("a valid triangle")
+}
+
+/// The points a shape's solid-angle sampler draws from [`SEEN_FROM`], in area measure
+/// (smooth over the shape, checked on its own parameterisation).
+fn subtended(shape: &dyn Shape, normal: DVec3) -> SubtendedPoints {
+    SubtendedPoints {
+        sampler: shape
+            .solid_angle_sampler(SEEN_FROM)
+            .expect("the shape is seen from off its plane"),
+        origin: SEEN_FROM,
+        normal,
+    }
+}
+
+fn parallelogram_domain(p: &Parallelogram) -> Domain {
+    let (edge_u, edge_v) = p.edges();
+    Domain::parallelogram(&UniformParallelogram {
+        corner: p.corner(),
+        edge_u,
+        edge_v,
+    })
+}
+
+fn triangle_domain(t: &Triangle) -> Domain {
+    let [p0, p1, p2] = t.vertices();
+    Domain::triangle(&UniformTriangle { p0, p1, p2 })
 }
 
 fn samplers() -> Vec<SamplerEntry> {
@@ -100,6 +161,68 @@ fn samplers() -> Vec<SamplerEntry> {
                     edge_v: DVec3::new(0.7, 1.2, 0.4),
                 };
                 (Domain::parallelogram(&p), Box::new(p))
+            },
+        },
+        SamplerEntry {
+            name: "spherical-rectangle",
+            about: "a rectangle by its solid angle (Ureña, Fajardo & King 2013), as points: p_A = |cos θ_y|/(Ω d²)",
+            make: || {
+                let r = rectangle();
+                (
+                    parallelogram_domain(&r),
+                    Box::new(subtended(&r, r.normal())),
+                )
+            },
+        },
+        SamplerEntry {
+            name: "spherical-triangle",
+            about: "a triangle by its solid angle (Arvo 1995), as points: p_A = |cos θ_y|/(Ω d²)",
+            make: || {
+                let t = triangle();
+                (triangle_domain(&t), Box::new(subtended(&t, t.normal())))
+            },
+        },
+        SamplerEntry {
+            name: "spherical-parallelogram",
+            about: "a parallelogram by its solid angle, as two spherical triangles (Arvo 1995)",
+            make: || {
+                let p = skewed();
+                (
+                    parallelogram_domain(&p),
+                    Box::new(subtended(&p, p.normal())),
+                )
+            },
+        },
+        SamplerEntry {
+            name: "planted-spherical-rectangle-planar-solid-angle",
+            about: "planted: the spherical rectangle with Ω ≈ A cos θ/d² at its centre",
+            make: || {
+                let r = rectangle();
+                let points = subtended(&r, r.normal());
+                let v = r.vertices();
+                let d = 0.25 * (v[0] + v[1] + v[2] + v[3]) - SEEN_FROM;
+                let planar = r.area() * r.normal().dot(d).abs() / d.length().powi(3);
+                (
+                    parallelogram_domain(&r),
+                    Box::new(PdfFactor {
+                        warp: points,
+                        factor: points.sampler.solid_angle() / planar,
+                    }),
+                )
+            },
+        },
+        SamplerEntry {
+            name: "planted-spherical-triangle-area-pdf",
+            about: "planted: the spherical triangle keeping the area density 1/A",
+            make: || {
+                let t = triangle();
+                (
+                    triangle_domain(&t),
+                    Box::new(AreaDensityInstead {
+                        warp: subtended(&t, t.normal()),
+                        area: t.area(),
+                    }),
+                )
             },
         },
         SamplerEntry {

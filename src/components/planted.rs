@@ -30,30 +30,15 @@ impl<W: Warp<Value = DVec3>> Warp for PdfFactor<W> {
     }
 }
 
-/// A sampler of the solid angle a planar shape subtends at `origin` whose pdf (returned and
-/// evaluated) is the shape's area density seen in solid angle, `d²/(A |cos θ_y|)`: the
-/// density of area sampling kept after switching to solid-angle sampling.
+/// A sampler of points by the solid angle their shape subtends (in area measure,
+/// [`crate::space::sample::SubtendedPoints`]) whose pdf, returned and evaluated, is the
+/// uniform area density `1/A`: area sampling's density kept after switching to sampling
+/// by solid angle.
 #[derive(Clone, Copy, Debug)]
 pub struct AreaDensityInstead<W> {
     pub warp: W,
-    pub origin: DVec3,
-    /// A point of the shape's plane, its unit normal and the shape's area.
-    pub point: DVec3,
-    pub normal: DVec3,
+    /// The shape's area `A`.
     pub area: f64,
-}
-
-impl<W> AreaDensityInstead<W> {
-    /// `d²/(A |cos θ_y|)` at the point of the plane along unit `w` (0 if it points away).
-    fn area_density(&self, w: DVec3) -> f64 {
-        let cos = w.dot(self.normal);
-        let t = (self.point - self.origin).dot(self.normal) / cos;
-        if t > 0.0 && t.is_finite() {
-            t * t / (self.area * cos.abs())
-        } else {
-            0.0
-        }
-    }
 }
 
 impl<W: Warp<Value = DVec3>> Warp for AreaDensityInstead<W> {
@@ -64,12 +49,12 @@ impl<W: Warp<Value = DVec3>> Warp for AreaDensityInstead<W> {
     fn sample(&self, u: DVec2) -> Option<Sampled<DVec3>> {
         self.warp.sample(u).map(|s| Sampled {
             value: s.value,
-            pdf: self.area_density(s.value),
+            pdf: 1.0 / self.area,
         })
     }
     fn pdf(&self, v: &DVec3) -> f64 {
         if self.warp.pdf(v) > 0.0 {
-            self.area_density(*v)
+            1.0 / self.area
         } else {
             0.0
         }
