@@ -382,4 +382,41 @@ fn no_solid_angle_sampler_from_the_plane_or_for_a_tiny_triangle() {
     let (c, e1, e2) = (DVec3::ZERO, DVec3::X, DVec3::new(1.0, 1.0, 0.0));
     assert!(SphericalRectangle::new(DVec3::Z, c, e1, e2).is_none());
     assert!(SphericalParallelogram::new(DVec3::Z, c, e1, e2).is_some());
+    // A unit square 100 away (1e-4 sr) is sampled by its solid angle, 3000 away (1.1e-7
+    // sr, where the inner angles lose ~1e-8 of it) by area.
+    for (distance, offered) in [(100.0, true), (3000.0, false)] {
+        let from = DVec3::new(0.2, 0.1, -distance);
+        assert_eq!(
+            SphericalRectangle::new(from, c, e1, DVec3::Y).is_some(),
+            offered
+        );
+    }
+}
+
+/// The two triangles of a `0.4 × 1` rectangle split along its diagonal, seen from `h`
+/// above the corner they share, sum to the corner-rectangle closed form, from `h = 0.5`
+/// down to 1e-12 (the triple product of unit vectors would lose it near the plane).
+#[test]
+fn two_triangles_sum_to_the_rectangle_seen_from_above_their_corner() {
+    let (a, b) = (0.4, 1.0);
+    let (p0, p1, p2, p3) = (
+        DVec3::ZERO,
+        DVec3::new(a, 0.0, 0.0),
+        DVec3::new(a, b, 0.0),
+        DVec3::new(0.0, b, 0.0),
+    );
+    for h in [0.5, 1e-3, 1e-6, 1e-9, 1e-12] {
+        let from = DVec3::new(0.0, 0.0, h);
+        let got = SphericalTriangle::new(from, p0, p1, p2)
+            .unwrap()
+            .solid_angle()
+            + SphericalTriangle::new(from, p0, p2, p3)
+                .unwrap()
+                .solid_angle();
+        let want = corner_solid_angle(a, b, h);
+        assert!(
+            (got - want).abs() <= 1e-13 * want,
+            "h = {h}: {got} vs {want}"
+        );
+    }
 }

@@ -121,7 +121,7 @@ impl Shape for Parallelogram {
     /// A rectangle (edges perpendicular to 1e-12) by Ureña, Fajardo & King's spherical
     /// rectangle; any other parallelogram as two spherical triangles (Arvo). `None` from
     /// within rounding of the plane, or where the solid angle is too small for the map
-    /// (a rectangle below ~1e-9 sr, a triangle below [`crate::space::sample::MIN_TRIANGLE_SOLID_ANGLE`]):
+    /// (a rectangle below [`crate::space::sample::MIN_RECTANGLE_SOLID_ANGLE`], a triangle below [`crate::space::sample::MIN_TRIANGLE_SOLID_ANGLE`]):
     /// there sampling by area serves.
     fn solid_angle_sampler(&self, from: DVec3) -> Option<Subtended> {
         if self.is_rectangle() {

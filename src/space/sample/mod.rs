@@ -23,7 +23,9 @@ pub use hemisphere::{
 };
 pub use polygon::{sample_uniform_triangle, UniformParallelogram, UniformTriangle};
 pub use sphere::{sample_uniform_sphere, uniform_sphere_pdf, UniformSphere};
-pub use spherical_rectangle::{triangle_solid_angle, SphericalRectangle};
+pub use spherical_rectangle::{
+    triangle_solid_angle, SphericalRectangle, MIN_RECTANGLE_SOLID_ANGLE,
+};
 pub use spherical_triangle::{SphericalParallelogram, SphericalTriangle, MIN_TRIANGLE_SOLID_ANGLE};
 pub use subtended::{Subtended, SubtendedPoints};
 

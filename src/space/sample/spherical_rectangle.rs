@@ -14,12 +14,12 @@ use std::f64::consts::TAU;
 /// rounding errors.
 const PLANE_ULPS: f64 = 64.0;
 
-/// Largest relative difference allowed between the solid angle from the inner angles
-/// (the one the parameterisation inverts) and from two triangles by Van Oosterom &
-/// Strackee's formula (stable at any size). The first loses `ε·2π/S` to cancellation; at
-/// `S ≈ 1e-9 sr` they part by 1e-6, and such a rectangle is better sampled by area (the
-/// area density then varies by less than its own rounding across it).
-const SOLID_ANGLE_AGREEMENT: f64 = 1e-6;
+/// Smallest solid angle sampled (sr). The inner angles sum to `2π + S`, so `S` from them
+/// loses about `ε/S` to cancellation (measured against Van Oosterom & Strackee's formula:
+/// 1.8e-12 at `S = 1e-4`, 9.5e-10 at 1e-6, 8.6e-8 at 1e-8), and so does the map
+/// `S u₀ + k`. Below 1e-6 sr the rectangle is sampled by area, whose density in solid
+/// angle is then constant across it to `O(size/distance)`.
+pub const MIN_RECTANGLE_SOLID_ANGLE: f64 = 1e-6;
 
 /// The solid angle of the spherical triangle of unit vectors `a, b, c`:
 /// `tan(Ω/2) = |a·(b × c)| / (1 + a·b + b·c + c·a)` (Van Oosterom & Strackee, "The Solid
@@ -58,8 +58,8 @@ pub struct SphericalRectangle {
 impl SphericalRectangle {
     /// `None` where the rectangle offers no solid-angle sampling from `origin`: edges not
     /// perpendicular (to 1e-12 relative) or degenerate, `origin` within rounding of the
-    /// rectangle's plane, or a solid angle too small to compute from its inner angles (see
-    /// `SOLID_ANGLE_AGREEMENT`); sample such a rectangle by area.
+    /// rectangle's plane, or a solid angle below [`MIN_RECTANGLE_SOLID_ANGLE`]; sample
+    /// such a rectangle by area.
     pub fn new(origin: DVec3, corner: DVec3, e1: DVec3, e2: DVec3) -> Option<Self> {
         let (w, h) = (e1.length(), e2.length());
         if !(w > 0.0 && h > 0.0 && e1.dot(e2).abs() <= 1e-12 * w * h) {
@@ -93,15 +93,7 @@ impl SphericalRectangle {
         let (g0, g1, g2, g3) = (angle(n0, n1), angle(n1, n2), angle(n2, n3), angle(n3, n0));
         let k = TAU - g2 - g3;
         let solid_angle = g0 + g1 - k;
-        let (a00, a01, a10, a11) = (
-            v00.normalize(),
-            v01.normalize(),
-            v10.normalize(),
-            v11.normalize(),
-        );
-        let stable = triangle_solid_angle(a00, a10, a11) + triangle_solid_angle(a00, a11, a01);
-        let agree = (solid_angle - stable).abs() <= SOLID_ANGLE_AGREEMENT * stable;
-        (solid_angle.is_finite() && solid_angle > 0.0 && agree).then_some(Self {
+        (solid_angle >= MIN_RECTANGLE_SOLID_ANGLE && solid_angle.is_finite()).then_some(Self {
             origin,
             x,
             y,

@@ -3,7 +3,6 @@
 //! `A B Ĉ` of area `u₀ Ω` found in closed form, then a point of the arc `B Ĉ` uniform in
 //! `cos`); and a parallelogram as two such triangles.
 
-use super::spherical_rectangle::triangle_solid_angle;
 use super::{Measure, Sampled, Warp};
 use glam::{DVec2, DVec3};
 
@@ -52,12 +51,14 @@ impl SphericalTriangle {
         if !(height.abs() > PLANE_ULPS * f64::EPSILON * magnitude) {
             return None;
         }
-        let (a, b, c) = (
-            (p0 - origin).normalize(),
-            (p1 - origin).normalize(),
-            (p2 - origin).normalize(),
-        );
-        let solid_angle = triangle_solid_angle(a, b, c);
+        let (da, db, dc) = (p0 - origin, p1 - origin, p2 - origin);
+        let (la, lb, lc) = (da.length(), db.length(), dc.length());
+        let (a, b, c) = (da / la, db / lb, dc / lc);
+        // Van Oosterom & Strackee with the triple product a·(b × c) as the height over the
+        // plane times the triangle's doubled area: exact as the origin nears the plane,
+        // where the triple product of unit vectors cancels.
+        let triple = height.abs() * normal.length() / (la * lb * lc);
+        let solid_angle = 2.0 * triple.atan2(1.0 + a.dot(b) + b.dot(c) + c.dot(a));
         if !(solid_angle >= MIN_TRIANGLE_SOLID_ANGLE) {
             return None;
         }
