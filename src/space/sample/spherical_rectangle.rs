@@ -70,7 +70,7 @@ impl SphericalRectangle {
         let d = corner - origin;
         let mut z0 = d.dot(z);
         let magnitude = origin.abs().max_element() + corner.abs().max_element() + w + h;
-        if !(z0.abs() > PLANE_ULPS * f64::EPSILON * magnitude) {
+        if z0.is_nan() || z0.abs() <= PLANE_ULPS * f64::EPSILON * magnitude {
             return None;
         }
         if z0 > 0.0 {
@@ -159,7 +159,7 @@ impl Warp for SphericalRectangle {
     /// `1/S` where the ray from the origin along `w` crosses the rectangle.
     fn pdf(&self, w: &DVec3) -> f64 {
         let wz = w.dot(self.z);
-        if !(wz < 0.0) {
+        if wz.is_nan() || wz >= 0.0 {
             return 0.0;
         }
         let t = self.z0 / wz;

@@ -48,7 +48,7 @@ impl SphericalTriangle {
             + p1.abs().max_element()
             + p2.abs().max_element();
         let height = (p0 - origin).dot(n);
-        if !(height.abs() > PLANE_ULPS * f64::EPSILON * magnitude) {
+        if height.is_nan() || height.abs() <= PLANE_ULPS * f64::EPSILON * magnitude {
             return None;
         }
         let (da, db, dc) = (p0 - origin, p1 - origin, p2 - origin);
@@ -59,7 +59,7 @@ impl SphericalTriangle {
         // where the triple product of unit vectors cancels.
         let triple = height.abs() * normal.length() / (la * lb * lc);
         let solid_angle = 2.0 * triple.atan2(1.0 + a.dot(b) + b.dot(c) + c.dot(a));
-        if !(solid_angle >= MIN_TRIANGLE_SOLID_ANGLE) {
+        if solid_angle.is_nan() || solid_angle < MIN_TRIANGLE_SOLID_ANGLE {
             return None;
         }
         // α is the angle between the planes through A and B and through A and C.
