@@ -30,6 +30,37 @@ impl<W: Warp<Value = DVec3>> Warp for PdfFactor<W> {
     }
 }
 
+/// A sampler of points by the solid angle their shape subtends (in area measure,
+/// [`crate::space::sample::SubtendedPoints`]) whose pdf, returned and evaluated, is the
+/// uniform area density `1/A`: area sampling's density kept after switching to sampling
+/// by solid angle.
+#[derive(Clone, Copy, Debug)]
+pub struct AreaDensityInstead<W> {
+    pub warp: W,
+    /// The shape's area `A`.
+    pub area: f64,
+}
+
+impl<W: Warp<Value = DVec3>> Warp for AreaDensityInstead<W> {
+    type Value = DVec3;
+    fn measure(&self) -> Measure {
+        self.warp.measure()
+    }
+    fn sample(&self, u: DVec2) -> Option<Sampled<DVec3>> {
+        self.warp.sample(u).map(|s| Sampled {
+            value: s.value,
+            pdf: 1.0 / self.area,
+        })
+    }
+    fn pdf(&self, v: &DVec3) -> f64 {
+        if self.warp.pdf(v) > 0.0 {
+            1.0 / self.area
+        } else {
+            0.0
+        }
+    }
+}
+
 /// A sampler that uses `u₁/2` for `u₁`: it ignores half its domain while its pdf claims
 /// all of it.
 #[derive(Clone, Copy, Debug)]
