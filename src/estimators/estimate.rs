@@ -26,6 +26,24 @@ pub enum Diagnostic {
         survival: f64,
         factor: f64,
     },
+    /// Next-event estimation by area onto emitters that meet scattering surfaces at an
+    /// edge ([`crate::scene::contact`]): the geometry term's `1/r²` there makes the
+    /// variance infinite.
+    EdgeOfEmitter {
+        /// Emitter–surface pairs that meet.
+        pairs: usize,
+    },
+}
+
+impl Diagnostic {
+    /// Whether it declares the estimator's variance infinite (then no interval is valid,
+    /// and the gate does not pass it).
+    pub fn infinite_variance(&self) -> bool {
+        matches!(
+            self,
+            Diagnostic::InfiniteVariance { .. } | Diagnostic::EdgeOfEmitter { .. }
+        )
+    }
 }
 
 impl fmt::Display for Diagnostic {
@@ -39,6 +57,10 @@ impl fmt::Display for Diagnostic {
                 f,
                 "Russian roulette {rule}: survival q = {survival} ≤ ρ² = {} for the per-bounce factor ρ = {factor}; the second moment grows by ρ²/q ≥ 1 per bounce, so the variance is infinite",
                 factor * factor
+            ),
+            Diagnostic::EdgeOfEmitter { pairs } => write!(
+                f,
+                "next-event estimation by area onto emitters that meet a scattering surface at an edge ({pairs} emitter–surface pairs): from a point at distance d of the edge the contribution's second moment grows as 1/d², so the variance is infinite (sample the emitters by solid angle, or combine with BSDF sampling by MIS)"
             ),
         }
     }

@@ -333,7 +333,17 @@ impl Estimator for PathTracer {
     }
 
     fn diagnostics(&self, scene: &Scene, _sensor: &dyn Sensor) -> Vec<Diagnostic> {
-        self.walk.diagnostics(scene)
+        let mut out = self.walk.diagnostics(scene);
+        // Pure NEE by area (MIS weights bound the edge's 1/r²; solid angle has none).
+        if matches!(self.walk.next_event, super::NextEvent::Always)
+            && self.emitters == EmitterSampling::ByArea
+        {
+            let pairs = crate::scene::contact::emitters_meeting_surfaces(scene).len();
+            if pairs > 0 {
+                out.push(Diagnostic::EdgeOfEmitter { pairs });
+            }
+        }
+        out
     }
 }
 

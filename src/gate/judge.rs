@@ -328,6 +328,13 @@ pub fn judge(
             Verdict::Inconclusive,
             Some("every expected value is 0: a multiplicative bias of any size leaves them 0, so this test cannot detect one (measure something the estimator can see)".into()),
         )
+    } else if let Some(d) = est.diagnostics.iter().find(|d| d.infinite_variance()) {
+        (
+            Verdict::Inconclusive,
+            Some(format!(
+                "no value rejected, but the estimator's variance is infinite here, so no interval is valid: {d}"
+            )),
+        )
     } else if let Some(first) = unjudged.first() {
         (
             Verdict::Inconclusive,

@@ -6,6 +6,7 @@
 pub mod bsdf;
 mod builder;
 mod check;
+pub mod contact;
 pub mod emitter;
 mod error;
 mod features;
