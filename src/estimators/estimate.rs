@@ -109,7 +109,8 @@ pub struct BatchTally {
     pub values: Vec<Accumulator>,
     /// Contributions sent to a measurement that does not exist.
     pub misplaced: u64,
-    /// Time one thread spent on the batch.
+    /// Time spent on the batch by the thread that sampled it ([`sample_batch`] measures
+    /// wall time; the study engine's live source records the thread's CPU time).
     pub seconds: f64,
     /// The largest per-sample values ([`Splats::finish_tails`]).
     #[serde(default)]

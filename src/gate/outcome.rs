@@ -4,7 +4,7 @@
 //! formats these.
 
 use super::{judge, PowerStatement, Sensitivity, Verdict};
-use crate::stats::{efficiency, loglog_slope, SlopeFit};
+use crate::stats::{efficiency, loglog_slope, Accumulator, SlopeFit};
 use crate::study::{BiasPlan, CurvePoint, Job, JobPlan, Sampled, Stopped};
 use serde::Serialize;
 
@@ -73,12 +73,18 @@ pub struct CaseOutcome {
     pub variance: Option<f64>,
     /// Wall time of the job (all threads).
     pub seconds: f64,
-    /// Time one thread spent sampling, over all batches.
+    /// CPU time of the threads that sampled, summed over all batches
+    /// (`CLOCK_THREAD_CPUTIME_ID`: not the time a shared machine gave to others).
     pub thread_seconds: f64,
-    /// `thread_seconds / samples`.
+    /// `thread_seconds / samples`: CPU seconds per sample.
     pub time_per_sample: Option<f64>,
-    /// `1/(σ² t)`, `t` the time per sample.
+    /// `1/(σ² t)`, `t` the CPU time per sample.
     pub efficiency: Option<f64>,
+    /// The pooled moments of measurement 0 (what `furnace bench` tracks across commits:
+    /// the same measurement in every run, whichever the gate reported). Not in
+    /// `report.json`.
+    #[serde(skip)]
+    pub first_moments: Option<Accumulator>,
     /// What a bias budget planned: the bias, the power asked for and reached, the
     /// samples needed and planned (`None` for other budgets).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -141,6 +147,7 @@ impl CaseOutcome {
             thread_seconds: 0.0,
             time_per_sample: None,
             efficiency: None,
+            first_moments: None,
             bias_plan: None,
             power: None,
             tested: None,
@@ -181,6 +188,7 @@ impl CaseOutcome {
         out.samples = samples;
         out.seconds = sampled.seconds;
         out.thread_seconds = pooled.seconds;
+        out.first_moments = pooled.values.first().copied();
         out.non_finite = est.non_finite();
         out.misplaced = pooled.misplaced;
         out.diagnostics = est.diagnostics.iter().map(|d| d.to_string()).collect();

@@ -121,7 +121,7 @@ pub fn render(report: &Report, plots: &[((String, usize), Vec<String>)]) -> Stri
     }
     let _ = writeln!(
         out,
-        "Estimates are `mean ± half-width` of the `1 − α` confidence interval; p-values are two-sided, Holm-adjusted over a sensor's measurements. σ² is the variance of one sample, t the time one thread spends per sample, efficiency `1/(σ² t)` (higher is better). The resolution is the smallest relative bias the test rejects with the power asked for (`none`: every expected value is 0, so a multiplicative bias cannot show). The slope is that of ln RMSE against ln N across replicas, with its {:.0}% interval (a guide: the points are nested prefixes of the same replicas); Monte Carlo gives −0.5.\n",
+        "Estimates are `mean ± half-width` of the `1 − α` confidence interval; p-values are two-sided, Holm-adjusted over a sensor's measurements. σ² is the variance of one sample, t the CPU time per sample (the sampling threads', `CLOCK_THREAD_CPUTIME_ID`, so that a shared machine's other work does not count), efficiency `1/(σ² t)` (higher is better). The resolution is the smallest relative bias the test rejects with the power asked for (`none`: every expected value is 0, so a multiplicative bias cannot show). The slope is that of ln RMSE against ln N across replicas, with its {:.0}% interval (a guide: the points are nested prefixes of the same replicas); Monte Carlo gives −0.5.\n",
         100.0 * SLOPE_LEVEL
     );
     for ((case, sensor), files) in plots {

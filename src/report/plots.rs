@@ -1,6 +1,6 @@
 //! SVG plots of a case's convergence (plotters, SVG backend): relative RMSE against the
 //! sample count on log–log axes with each estimator's best-fitting `N^(−1/2)` line, and
-//! relative RMSE against one thread's time, all estimators of the case on one plot.
+//! relative RMSE against CPU time, all estimators of the case on one plot.
 
 use crate::gate::CaseOutcome;
 use plotters::prelude::*;
@@ -172,7 +172,7 @@ fn draw(
         .configure_mesh()
         .x_desc(match against {
             Against::Samples => "samples per replica N",
-            Against::Seconds => "time per replica, one thread (s)",
+            Against::Seconds => "CPU time per replica (s)",
         })
         .y_desc("relative RMSE over replicas")
         .x_labels(12)

@@ -8,6 +8,7 @@
 //! batch order, and the replicas are pooled in replica order, so every number is the
 //! same for any thread count and any split into shards.
 
+use super::clock::cpu_timed;
 use super::{next_round, JobPlan, Stopped, StudyError};
 use crate::estimators::{sample_batch, BatchRecord, BatchTally, Estimate, Estimator};
 use crate::runner::{self, RunError, Tally};
@@ -33,7 +34,7 @@ pub struct CurvePoint {
     pub rmse: f64,
     /// `rmse` over the root mean square of the expected values (`None` when they are 0).
     pub relative_rmse: Option<f64>,
-    /// Mean time one thread spent per replica to get there.
+    /// Mean CPU time per replica to get there (the sampling threads', summed over batches).
     pub seconds: f64,
 }
 
@@ -63,7 +64,8 @@ pub trait Source {
     ) -> Result<bool, StudyError>;
 }
 
-/// Samples the batches on the current rayon pool.
+/// Samples the batches on the current rayon pool, each timed by the CPU time of the
+/// thread that sampled it ([`cpu_timed`]).
 pub struct Live<'a> {
     pub scene: &'a Scene,
     pub sensor: &'a dyn Sensor,
@@ -110,8 +112,11 @@ impl Source for Live<'_> {
             items,
             self.group(),
             |&(r, b)| {
-                let rec =
-                    sample_batch(self.scene, self.sensor, self.estimator, &plan.replica(r), b);
+                // The batch's time is the CPU time of the thread that sampled it.
+                let (mut rec, cpu) = cpu_timed(|| {
+                    sample_batch(self.scene, self.sensor, self.estimator, &plan.replica(r), b)
+                });
+                rec.tally.seconds = cpu;
                 (self.sampled)(rec.samples);
                 rec
             },
@@ -250,7 +255,7 @@ impl Sampled {
         })
     }
 
-    /// Time one thread spent per sample.
+    /// CPU time per sample (the sampling threads', summed over batches).
     pub fn time_per_sample(&self) -> Option<f64> {
         let p = self.pooled.as_ref()?;
         Some(p.seconds / self.samples.max(1) as f64)

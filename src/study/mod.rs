@@ -15,6 +15,7 @@
 //! ([`crate::gate`]), one layer up.
 
 mod budget;
+mod clock;
 mod engine;
 mod job;
 mod plan;
@@ -22,6 +23,7 @@ mod schedule;
 
 pub(crate) use budget::plan_job_bias;
 pub use budget::{plan_bias, BiasPlan, Budget, DEFAULT_PILOT_SAMPLES, DEFAULT_POWER, PILOT_MARGIN};
+pub use clock::{cpu_timed, thread_cpu_seconds};
 pub use engine::{drive, CurvePoint, Live, Recorded, Sampled, Source, ROUNDING};
 pub use job::Job;
 pub use plan::{JobPlan, Streams};

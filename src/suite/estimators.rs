@@ -157,6 +157,16 @@ pub static ESTIMATORS: &[EstimatorEntry] = &[
         "PLANTED BUG: path_bsdf ending the path where a dielectric reflects totally (invisible in a sphere: TIR there only on trapped chords)",
         planted::TirAsAbsorption::new()
     ),
+    row!(
+        "planted_pdf_off_by_1_percent",
+        "PLANTED BUG: path_bsdf dividing by 1.01 × each direction's pdf (a bias of −0.98 % in a furnace sphere of albedo 0.5: for `furnace compare` to catch where a gate that claims 5 % passes)",
+        planted::PdfOffByFactor::new().with_factor(1.01)
+    ),
+    row!(
+        "planted_slowdown",
+        "PLANTED SLOWDOWN: path_bsdf doing 1.5 × its work per sample, its estimates bit-identical (for `furnace compare` to flag slower)",
+        planted::Slowdown::new()
+    ),
 ];
 
 /// An estimator's name in a suite file, checked against [`ESTIMATORS`] when read.
@@ -227,7 +237,7 @@ impl JsonSchema for EstimatorName {
 mod tests {
     use super::*;
 
-    /// The planted status comes from the estimator: exactly the eleven planted rows say
+    /// The planted status comes from the estimator: exactly the thirteen planted rows say
     /// they are planted, each with its own bug, and no correct row does. (It fails if a
     /// planted type forgets to report its bug, or a correct estimator reports one.)
     #[test]
@@ -250,7 +260,9 @@ mod tests {
                 "EtaSquaredMissingInAdjoint",
                 "EtaSquaredInBothModes",
                 "FresnelCosineWrongSide",
-                "TirAsAbsorption"
+                "TirAsAbsorption",
+                "PdfOffByFactor",
+                "Slowdown"
             ],
             "{planted:?}"
         );

@@ -32,6 +32,9 @@ pub enum PlantedBug {
     FresnelCosineWrongSide,
     /// Total internal reflection treated as absorption.
     TirAsAbsorption,
+    /// Not a wrong estimate but a slow one: `factor` times the base's work per sample
+    /// (in expectation), its estimate bit-identical to the base's.
+    Slowdown { factor: f64 },
 }
 
 impl PlantedBug {
@@ -49,6 +52,7 @@ impl PlantedBug {
             PlantedBug::EtaSquaredInBothModes => "EtaSquaredInBothModes",
             PlantedBug::FresnelCosineWrongSide => "FresnelCosineWrongSide",
             PlantedBug::TirAsAbsorption => "TirAsAbsorption",
+            PlantedBug::Slowdown { .. } => "Slowdown",
         }
     }
 }
@@ -57,6 +61,7 @@ impl fmt::Display for PlantedBug {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             PlantedBug::PdfOffByFactor { factor } => write!(f, "PdfOffByFactor (×{factor})"),
+            PlantedBug::Slowdown { factor } => write!(f, "Slowdown (×{factor} work)"),
             b => f.write_str(b.name()),
         }
     }

@@ -8,8 +8,10 @@
 
 mod bug;
 mod dielectric;
+mod slowdown;
 
 pub use bug::PlantedBug;
+pub use slowdown::Slowdown;
 
 use super::directions::DirectionSampler;
 use super::estimate::Diagnostic;
