@@ -3,7 +3,9 @@
 //! 2: bad input; 3: none failed but some were inconclusive; 130: interrupted by Ctrl-C
 //! with no failure so far, partial report written).
 
+mod bench;
 mod check;
+mod compare;
 mod components;
 mod list;
 mod merge;
@@ -186,6 +188,16 @@ pub enum Command {
         after_help = "Examples:\n  furnace check-bsdf                                           # lists the BSDFs\n  furnace check-bsdf planted-adjoint-without-shading-factor --pictures /tmp/p\n\nExit status: 0 pass, 1 fail or inconclusive, 2 bad input."
     )]
     CheckBsdf(components::ComponentArgs),
+    /// Runs a suite K times and appends each job's efficiency, estimate and CPU time to the suite's history.
+    #[command(
+        after_help = "Example:\n  furnace bench suites/quick.json --repeat 5   # appends to reports/history/quick.jsonl, writes reports/bench/quick/\n\nRepeat 1 runs at the suite's seed (its report is written), the others at seeds of their own; each job's samples are pooled and its CPU time per sample is averaged over the repeats. Exit status: 0 recorded (the gates' verdicts are recorded, not gated: use furnace run), 2 bad input or the history could not be appended to, 130 interrupted (nothing recorded)."
+    )]
+    Bench(bench::BenchCli),
+    /// Compares two benchmark runs job by job: efficiency ratio with its interval, Welch's test of the estimates.
+    #[command(
+        after_help = "Examples:\n  furnace compare reports/bench/base reports/bench/head\n  furnace compare 8a2519a HEAD_COMMIT --history reports/history/quick.jsonl\n\nEach of BASE and NEW is a folder written by furnace bench (or its bench.jsonl), or a commit (≥ 4 characters) in the history file. Writes compare.md, compare.json and efficiency.svg (every commit of the history). Exit status: 0 no job slower and no estimate changed, 1 a job slower than --slower with significance or an estimate changed, 2 bad input (runs from different machines without --across-machines)."
+    )]
+    Compare(compare::CompareCli),
     /// Prints the JSON Schema of suite files (as committed in suites/suite.schema.json).
     #[command(after_help = "Example:\n  furnace schema > suites/suite.schema.json")]
     Schema,
@@ -249,6 +261,8 @@ pub fn main() -> ExitCode {
         ),
         Command::CheckSampler(c) => components::check_sampler(c),
         Command::CheckBsdf(c) => components::check_bsdf(c),
+        Command::Bench(b) => bench::bench(b.into()),
+        Command::Compare(c) => compare::compare(c.into()),
         Command::Schema => {
             print_out(&crate::suite::schema_text());
             ExitCode::SUCCESS

@@ -37,12 +37,12 @@ use crate::scene::Scene;
 use crate::sensors::Sensor;
 use crate::stats::{holm_bonferroni, OneSampleResult, StatsError};
 use crate::study::{drive, Budget, Job, JobPlan, Live, StudyError};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::fmt;
 use thiserror::Error;
 
 /// What a gate concluded: one of four, each with its reason where it has one.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Verdict {
     /// The test could have failed (it had the power it states) and did not.

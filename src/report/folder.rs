@@ -71,7 +71,10 @@ pub fn committing() -> bool {
 
 /// The names a report writes into its folder (replaced by a commit).
 fn is_report_file(name: &str) -> bool {
-    name == "report.json" || name == "report.md" || name.ends_with(".svg")
+    matches!(
+        name,
+        "report.json" | "report.md" | "bench.jsonl" | "compare.md" | "compare.json"
+    ) || name.ends_with(".svg")
 }
 
 /// FNV-1a (64 bits), for a short stand-in of a long name.

@@ -3,16 +3,20 @@
 //! no reader ever sees half a report or a mix of two. Formatting only: every number comes from
 //! [`crate::suite`].
 
+pub mod compare;
 mod folder;
 #[cfg(test)]
 mod folder_tests;
 mod format;
+pub mod history;
+mod history_plot;
 mod markdown;
 mod plots;
 mod summary;
 
 pub use folder::{committing, write_atomically, OutputError, OutputFolder};
-pub use format::{fmt_number, fmt_seconds};
+pub use format::{fmt_number, fmt_seconds, plain_text};
+pub use history_plot::efficiency_plot;
 pub use plots::{error_plot, Against};
 
 use crate::gate::Verdict;

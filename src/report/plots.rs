@@ -10,7 +10,7 @@ const SIZE: (u32, u32) = (1060, 580);
 const LEGEND_WIDTH: u32 = 290;
 
 /// Distinct colours that read on white (Tableau 10).
-const COLOURS: [RGBColor; 10] = [
+pub(super) const COLOURS: [RGBColor; 10] = [
     RGBColor(31, 119, 180),
     RGBColor(255, 127, 14),
     RGBColor(44, 160, 44),
@@ -133,7 +133,7 @@ pub fn error_plot(title: &str, outcomes: &[&CaseOutcome], against: Against) -> O
 
 /// A log-axis tick label at 1, 2 and 5 times a power of ten (others stay blank, so that
 /// labels do not run into each other near a decade).
-fn tick(v: &f64) -> String {
+pub(super) fn tick(v: &f64) -> String {
     let e = v.log10().floor();
     let m = v / 10f64.powf(e);
     if [1.0, 2.0, 5.0].iter().any(|t| (m - t).abs() < 0.05) {

@@ -29,6 +29,16 @@ pub fn job(run: u64, key: [u64; 3]) -> u64 {
     key.iter().fold(mix(run), |s, &k| mix(s ^ mix(k)))
 }
 
+/// The run seed of timing repeat `k` of a benchmark of a suite seeded with `run`: the
+/// suite's own seed for `k = 0` (what `furnace run` samples), a stream of its own after.
+pub fn repeat(run: u64, k: u32) -> u64 {
+    if k == 0 {
+        run
+    } else {
+        mix(run ^ mix(0xBE4C_0000 + k as u64))
+    }
+}
+
 /// The seed of replica `r` of a job seeded with `job`.
 pub fn replica(job: u64, r: u32) -> u64 {
     mix(job ^ mix(0x5EED_0000 + r as u64))
@@ -84,6 +94,14 @@ mod tests {
         ];
         let pinned = GOLDEN;
         assert_eq!(got, pinned, "seed derivation changed: {got:#018x?}");
+    }
+
+    /// A benchmark's repeat 0 is the suite's own run; the others are pinned (checked
+    /// against the Python SplitMix64 of the golden values below).
+    #[test]
+    fn repeats_are_pinned() {
+        assert_eq!(repeat(1, 0), 1);
+        assert_eq!([repeat(1, 1), repeat(7, 4)], [0xf0f3_8bf0_53b3_b2a2, 0x3ce3_8d76_8e77_6751]);
     }
 
     #[test]

@@ -1,0 +1,413 @@
+//! Comparing two benchmark runs job by job: did an estimator get slower to a given error,
+//! and did an estimate move.
+//!
+//! - **Efficiency.** The ratio `E_new/E_base` of `E = 1/(σ² t)`, with a two-sided interval
+//!   on the log scale: `ln r = ln s²_b − ln s²_n + ln t̄_b − ln t̄_n`, each variance term
+//!   by the delta method on the fourth moment, each time term from its run's `K` timing
+//!   repeats, Student's t with Satterthwaite's degrees of freedom
+//!   ([`super::history::log_interval`]). The level is `1 − α/m` over the `m` jobs
+//!   (Bonferroni). A job is *slower* when the whole interval lies below `1/threshold`,
+//!   *faster* when it lies above `threshold`.
+//! - **Estimates.** Welch's t test of equal means (Welch 1947), Holm-corrected over the
+//!   jobs at family-wise `α`: a rejection is an *estimate change*, a behaviour change
+//!   even where every gate passes. Runs of the same seed give bit-identical estimates
+//!   when nothing changed (`t = 0`).
+
+use super::format::{fmt_number, md_text, plain_text};
+use super::history::{log_interval, JobStats, Run, RunHeader};
+use crate::stats::{holm_bonferroni, two_sided_t_p_value, welch_satterthwaite_dof};
+use serde::Serialize;
+use std::fmt;
+use thiserror::Error;
+
+/// How two runs are compared.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CompareOptions {
+    /// A job is slower when its efficiency fell by more than this factor, with
+    /// significance (and faster when it rose by more).
+    pub slower: f64,
+    /// Family-wise false-alarm rate over the jobs, for each of the two tests.
+    pub alpha: f64,
+    /// Compare runs timed on different machines (with a warning).
+    pub across_machines: bool,
+    /// `(base estimator, new estimator)`: jobs of the first in the base run are compared
+    /// with the same case and sensor's jobs of the second in the new run.
+    pub pairs: Vec<(String, String)>,
+}
+
+impl Default for CompareOptions {
+    fn default() -> Self {
+        Self {
+            slower: DEFAULT_SLOWER,
+            alpha: DEFAULT_ALPHA,
+            across_machines: false,
+            pairs: Vec::new(),
+        }
+    }
+}
+
+/// The default threshold: 10 % less efficient.
+pub const DEFAULT_SLOWER: f64 = 1.1;
+/// The default family-wise α of each test.
+pub const DEFAULT_ALPHA: f64 = 0.01;
+
+/// What changed in a job.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Change {
+    Faster,
+    Slower,
+    Unchanged,
+    EstimateChanged,
+}
+
+impl fmt::Display for Change {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Change::Faster => "faster",
+            Change::Slower => "slower",
+            Change::Unchanged => "unchanged",
+            Change::EstimateChanged => "estimate changed",
+        })
+    }
+}
+
+/// One job compared.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct JobComparison {
+    /// The base job's key (`case · sensor[i] · estimator`).
+    pub job: String,
+    /// The new run's estimator, when paired with another one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub paired_with: Option<String>,
+    pub base_efficiency: Option<f64>,
+    pub new_efficiency: Option<f64>,
+    /// `E_new / E_base` and its interval at level `level`.
+    pub ratio: Option<f64>,
+    pub interval: Option<[f64; 2]>,
+    pub level: f64,
+    pub base_estimate: f64,
+    pub new_estimate: f64,
+    /// Welch's t, its degrees of freedom, and its p-value raw and Holm-adjusted.
+    pub t: f64,
+    pub dof: f64,
+    pub p_value: f64,
+    pub p_adjusted: f64,
+    pub change: Change,
+}
+
+/// Two runs compared.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Comparison {
+    pub base: RunHeader,
+    pub new: RunHeader,
+    pub slower: f64,
+    pub alpha: f64,
+    pub jobs: Vec<JobComparison>,
+    /// Jobs in one run only.
+    pub only_base: Vec<String>,
+    pub only_new: Vec<String>,
+    pub warnings: Vec<String>,
+}
+
+#[derive(Debug, Error, PartialEq)]
+pub enum CompareError {
+    #[error("--slower {0} is outside (1, ∞)")]
+    Threshold(f64),
+    #[error("--alpha {0} is outside (0, 1)")]
+    Alpha(f64),
+    #[error("the runs were timed on different machines ({0}); timings compare only on one (--across-machines compares them anyway)")]
+    Machines(String),
+    #[error("the runs have no job in common")]
+    Disjoint,
+}
+
+/// The method statement `compare.md` gives.
+pub const METHOD: &str = "Efficiency is `1/(σ² t)`: σ² the per-sample variance of the pooled samples of all repeats, t the CPU seconds per sample (the sampling threads', `CLOCK_THREAD_CPUTIME_ID`) averaged over the K timing repeats. The ratio's interval is a delta method on the log scale: `Var(ln s²) ≈ (g₂ + 3 − (n−3)/(n−1))/n` from the samples' fourth moment (g₂ the excess kurtosis), `Var(ln t̄) = s_t²/(K t̄²)` from the repeats, summed over both runs, with Student's t at Satterthwaite's degrees of freedom, at level `1 − α/m` over the m jobs (Bonferroni). A job is slower when the whole interval is below 1/threshold, faster when it is above the threshold. The estimates are compared by Welch's t test, Holm-corrected over the jobs at family-wise α; a rejection is an estimate change, whatever the efficiency.";
+
+/// Compares `new` with `base` job by job.
+pub fn compare(base: &Run, new: &Run, options: &CompareOptions) -> Result<Comparison, CompareError> {
+    if !(options.slower > 1.0 && options.slower.is_finite()) {
+        return Err(CompareError::Threshold(options.slower));
+    }
+    if !(options.alpha > 0.0 && options.alpha < 1.0) {
+        return Err(CompareError::Alpha(options.alpha));
+    }
+    let mut warnings = Vec::new();
+    if base.header.machine != new.header.machine {
+        let what = machine_difference(&base.header, &new.header);
+        if !options.across_machines {
+            return Err(CompareError::Machines(what));
+        }
+        warnings.push(format!(
+            "timed on different machines ({what}): the efficiency ratios mix the code's change with the machines'"
+        ));
+    }
+    if base.header.suite_digest != new.header.suite_digest {
+        warnings.push(format!(
+            "the suite files differ (digest {} against {}): jobs are matched by case, sensor and estimator",
+            base.header.suite_digest, new.header.suite_digest
+        ));
+    }
+    let new_key = |j: &JobStats| -> String {
+        let base_name = options
+            .pairs
+            .iter()
+            .find(|(_, n)| *n == j.estimator)
+            .map_or(j.estimator.as_str(), |(b, _)| b.as_str());
+        JobStats {
+            estimator: base_name.to_owned(),
+            ..j.clone()
+        }
+        .key()
+    };
+    let mut matched: Vec<(&JobStats, &JobStats)> = Vec::new();
+    let mut only_base = Vec::new();
+    for b in &base.jobs {
+        match new.jobs.iter().find(|n| new_key(n) == b.key()) {
+            Some(n) => matched.push((b, n)),
+            None => only_base.push(b.key()),
+        }
+    }
+    let only_new: Vec<String> = new
+        .jobs
+        .iter()
+        .filter(|n| !base.jobs.iter().any(|b| b.key() == new_key(n)))
+        .map(|n| n.key())
+        .collect();
+    if matched.is_empty() {
+        return Err(CompareError::Disjoint);
+    }
+    let m = matched.len();
+    let welch: Vec<(f64, f64, f64)> = matched.iter().map(|(b, n)| welch(b, n)).collect();
+    let p: Vec<f64> = welch.iter().map(|w| w.2).collect();
+    let holm = holm_bonferroni(&p, options.alpha).map_err(|_| CompareError::Alpha(options.alpha))?;
+    let per_job = options.alpha / m as f64;
+    let jobs = matched
+        .iter()
+        .zip(&welch)
+        .enumerate()
+        .map(|(i, ((b, n), &(t, dof, p_value)))| {
+            let (ratio, interval) = ratio(b, n, per_job);
+            let change = if holm.rejected[i] {
+                Change::EstimateChanged
+            } else {
+                match interval {
+                    Some([_, hi]) if hi < 1.0 / options.slower => Change::Slower,
+                    Some([lo, _]) if lo > options.slower => Change::Faster,
+                    _ => Change::Unchanged,
+                }
+            };
+            JobComparison {
+                job: b.key(),
+                paired_with: (n.estimator != b.estimator).then(|| n.estimator.clone()),
+                base_efficiency: b.efficiency,
+                new_efficiency: n.efficiency,
+                ratio,
+                interval,
+                level: 1.0 - per_job,
+                base_estimate: b.estimate,
+                new_estimate: n.estimate,
+                t,
+                dof,
+                p_value,
+                p_adjusted: holm.adjusted[i],
+                change,
+            }
+        })
+        .collect();
+    Ok(Comparison {
+        base: base.header.clone(),
+        new: new.header.clone(),
+        slower: options.slower,
+        alpha: options.alpha,
+        jobs,
+        only_base,
+        only_new,
+        warnings,
+    })
+}
+
+/// Which fields of two machine fingerprints differ.
+fn machine_difference(a: &RunHeader, b: &RunHeader) -> String {
+    let (a, b) = (&a.machine, &b.machine);
+    let mut out = Vec::new();
+    let mut field = |name: &str, x: String, y: String| {
+        if x != y {
+            out.push(format!("{name} {x:?} / {y:?}"));
+        }
+    };
+    field("cpu", a.cpu.clone(), b.cpu.clone());
+    field("cores", a.cores.to_string(), b.cores.to_string());
+    field("threads", a.threads.to_string(), b.threads.to_string());
+    field("os", a.os.clone(), b.os.clone());
+    field("rustc", a.rustc.clone(), b.rustc.clone());
+    field("furnace", a.furnace.clone(), b.furnace.clone());
+    out.join(", ")
+}
+
+/// Welch's t, its degrees of freedom and its two-sided p-value for equal means. Both
+/// standard errors 0: equal estimates give p = 1, different ones p = 0.
+fn welch(b: &JobStats, n: &JobStats) -> (f64, f64, f64) {
+    let (vb, vn) = (b.std_error * b.std_error, n.std_error * n.std_error);
+    let d = n.estimate - b.estimate;
+    if vb + vn == 0.0 || !(vb + vn).is_finite() {
+        let p = if d == 0.0 { 1.0 } else { 0.0 };
+        return (if d == 0.0 { 0.0 } else { f64::INFINITY }, f64::INFINITY, p);
+    }
+    let t = d / (vb + vn).sqrt();
+    let dof = welch_satterthwaite_dof(vb, b.samples as f64, vn, n.samples as f64);
+    let p = two_sided_t_p_value(t, dof).unwrap_or(if t == 0.0 { 1.0 } else { 0.0 });
+    (t, dof, p)
+}
+
+/// `E_new/E_base` and its two-sided `1 − alpha` interval (see the module).
+fn ratio(b: &JobStats, n: &JobStats, alpha: f64) -> (Option<f64>, Option<[f64; 2]>) {
+    let (Some(eb), Some(en)) = (b.efficiency, n.efficiency) else {
+        return (None, None);
+    };
+    let r = en / eb;
+    let h = log_interval(
+        &[
+            (b.log_variance_var, f64::INFINITY),
+            (n.log_variance_var, f64::INFINITY),
+            b.log_time_var(),
+            n.log_time_var(),
+        ],
+        alpha,
+    );
+    (Some(r), h.map(|h| [r * (-h).exp(), r * h.exp()]))
+}
+
+impl Comparison {
+    /// A job got slower with significance, or an estimate changed: the exit status is 1.
+    pub fn regressed(&self) -> bool {
+        self.jobs
+            .iter()
+            .any(|j| matches!(j.change, Change::Slower | Change::EstimateChanged))
+    }
+
+    /// How many jobs ended in `change`.
+    pub fn count(&self, change: Change) -> usize {
+        self.jobs.iter().filter(|j| j.change == change).count()
+    }
+
+    fn rows(&self, text: &dyn Fn(&str) -> String) -> Vec<[String; 6]> {
+        self.jobs
+            .iter()
+            .map(|j| {
+                let mut job = text(&j.job);
+                if let Some(p) = &j.paired_with {
+                    job.push_str(&format!(" → {}", text(p)));
+                }
+                [
+                    job,
+                    fmt_number(j.ratio, 3),
+                    j.interval.map_or("—".into(), |[lo, hi]| {
+                        format!("[{}, {}]", fmt_number(Some(lo), 3), fmt_number(Some(hi), 3))
+                    }),
+                    format!(
+                        "{} → {}",
+                        fmt_number(Some(j.base_estimate), 6),
+                        fmt_number(Some(j.new_estimate), 6)
+                    ),
+                    format!("{:.2e}", j.p_adjusted),
+                    j.change.to_string(),
+                ]
+            })
+            .collect()
+    }
+
+    fn head(&self) -> String {
+        format!(
+            "{} ({}) → {} ({}); slower than ×{} flagged at family-wise α = {}",
+            label(&self.base),
+            self.base.date,
+            label(&self.new),
+            self.new.date,
+            self.slower,
+            self.alpha
+        )
+    }
+
+    /// The console table.
+    pub fn table(&self) -> String {
+        let header = [
+            "job",
+            "efficiency ratio",
+            "interval",
+            "estimate base → new",
+            "p (Holm)",
+            "verdict",
+        ];
+        let rows = self.rows(&plain_text);
+        let mut width: Vec<usize> = header.iter().map(|h| h.chars().count()).collect();
+        for r in &rows {
+            for (w, c) in width.iter_mut().zip(r) {
+                *w = (*w).max(c.chars().count());
+            }
+        }
+        let line = |cells: &[String]| {
+            let mut s = String::new();
+            for (c, w) in cells.iter().zip(&width) {
+                s.push_str(c);
+                s.push_str(&" ".repeat(w - c.chars().count() + 2));
+            }
+            s.trim_end().to_owned() + "\n"
+        };
+        let mut out = format!("{}\n", self.head());
+        out.push_str(&line(&header.map(String::from)));
+        for r in &rows {
+            out.push_str(&line(r));
+        }
+        out.push_str(&self.footer());
+        out
+    }
+
+    fn footer(&self) -> String {
+        let mut out = format!(
+            "{} faster, {} slower, {} unchanged, {} estimate changed\n",
+            self.count(Change::Faster),
+            self.count(Change::Slower),
+            self.count(Change::Unchanged),
+            self.count(Change::EstimateChanged)
+        );
+        for w in &self.warnings {
+            out.push_str(&format!("warning: {w}\n"));
+        }
+        for (what, jobs) in [("base", &self.only_base), ("new", &self.only_new)] {
+            if !jobs.is_empty() {
+                out.push_str(&format!("only in the {what} run: {}\n", jobs.join("; ")));
+            }
+        }
+        out
+    }
+
+    /// `compare.md`, with the plot file's name if there is one.
+    pub fn markdown(&self, plot: Option<&str>) -> String {
+        let mut out = format!("# furnace compare\n\n{}\n\n", md_text(&self.head()));
+        out.push_str("| job | efficiency ratio | interval | estimate base → new | p (Holm) | verdict |\n|---|---|---|---|---|---|\n");
+        for r in self.rows(&md_text) {
+            out.push_str(&format!("| {} |\n", r.join(" | ")));
+        }
+        out.push('\n');
+        for line in self.footer().lines() {
+            out.push_str(&md_text(line));
+            out.push_str("  \n");
+        }
+        out.push_str(&format!("\n## Method\n\n{METHOD}\n"));
+        if let Some(p) = plot {
+            out.push_str(&format!("\n## Efficiency across commits\n\n![efficiency]({p})\n"));
+        }
+        out
+    }
+}
+
+fn label(h: &RunHeader) -> String {
+    let c: String = h.commit.chars().take(10).collect();
+    if h.dirty {
+        format!("{c}+")
+    } else {
+        c
+    }
+}

@@ -1,0 +1,117 @@
+//! The SVG of efficiency across a history's runs (plotters): one line per job through
+//! its runs' `1/(σ² t)` on a log axis, a band for each point's interval.
+
+use super::history::Run;
+use super::plots::{tick, COLOURS};
+use plotters::prelude::*;
+
+const SIZE: (u32, u32) = (1060, 580);
+const LEGEND_WIDTH: u32 = 330;
+
+/// The plot of the jobs named `keys` over `runs` (in order), or `None` when no job has an
+/// efficiency in any run.
+pub fn efficiency_plot(title: &str, runs: &[Run], keys: &[String]) -> Option<String> {
+    // Per job: (run index, efficiency, low, high).
+    let lines: Vec<(String, Vec<(f64, f64, f64, f64)>)> = keys
+        .iter()
+        .map(|k| {
+            let points = runs
+                .iter()
+                .enumerate()
+                .filter_map(|(i, r)| {
+                    let j = r.jobs.iter().find(|j| j.key() == *k)?;
+                    let e = j.efficiency.filter(|e| e.is_finite() && *e > 0.0)?;
+                    let [lo, hi] = j.efficiency_interval.unwrap_or([e, e]);
+                    Some((i as f64, e, lo.max(e * 1e-3), hi.min(e * 1e3)))
+                })
+                .collect();
+            (k.clone(), points)
+        })
+        .filter(|(_, p): &(String, Vec<_>)| !p.is_empty())
+        .collect();
+    let ys = lines.iter().flat_map(|(_, p)| p.iter().flat_map(|q| [q.2, q.3]));
+    let (y0, y1) = ys.fold((f64::INFINITY, 0.0f64), |(a, b), y| (a.min(y), b.max(y)));
+    if !(y0 > 0.0 && y1.is_finite()) {
+        return None;
+    }
+    let labels: Vec<String> = runs.iter().map(Run::label).collect();
+    let mut svg = String::new();
+    draw(&mut svg, title, &lines, &labels, (y0 / 1.5, y1 * 1.5)).ok()?;
+    Some(svg)
+}
+
+type Line = (String, Vec<(f64, f64, f64, f64)>);
+
+fn draw(
+    svg: &mut String,
+    title: &str,
+    lines: &[Line],
+    labels: &[String],
+    (y0, y1): (f64, f64),
+) -> Result<(), Box<dyn std::error::Error>> {
+    let root = SVGBackend::with_string(svg, SIZE).into_drawing_area();
+    root.fill(&WHITE)?;
+    let (title_area, body) = root.split_vertically(34);
+    title_area.draw(&Text::new(
+        title.to_owned(),
+        (14, 10),
+        ("sans-serif", 18).into_font(),
+    ))?;
+    let (plot, legend) = body.split_horizontally(SIZE.0 - LEGEND_WIDTH);
+    let n = labels.len().max(1) as f64;
+    let mut chart = ChartBuilder::on(&plot)
+        .margin(14)
+        .x_label_area_size(44)
+        .y_label_area_size(78)
+        .build_cartesian_2d(-0.3..(n - 0.7), (y0..y1).log_scale())?;
+    let at = |v: &f64| {
+        let i = v.round();
+        if (v - i).abs() < 1e-6 && i >= 0.0 {
+            labels.get(i as usize).cloned().unwrap_or_default()
+        } else {
+            String::new()
+        }
+    };
+    chart
+        .configure_mesh()
+        .x_desc("commit (in the order benchmarked)")
+        .y_desc("efficiency 1/(σ² t), CPU seconds")
+        .x_labels(labels.len().max(2) * 2 + 1)
+        .y_labels(12)
+        .x_label_formatter(&at)
+        .y_label_formatter(&tick)
+        .light_line_style(WHITE.mix(0.0))
+        .draw()?;
+    let font = ("sans-serif", 12).into_font();
+    for (i, (label, points)) in lines.iter().enumerate() {
+        let color = COLOURS[i % COLOURS.len()].to_rgba();
+        let mut band: Vec<(f64, f64)> = points.iter().map(|p| (p.0, p.3)).collect();
+        band.extend(points.iter().rev().map(|p| (p.0, p.2)));
+        if points.len() > 1 {
+            chart.draw_series(std::iter::once(Polygon::new(band, color.mix(0.15).filled())))?;
+        }
+        chart.draw_series(points.iter().map(|p| {
+            PathElement::new(vec![(p.0, p.2), (p.0, p.3)], color.mix(0.6).stroke_width(1))
+        }))?;
+        chart.draw_series(LineSeries::new(
+            points.iter().map(|p| (p.0, p.1)),
+            color.stroke_width(2),
+        ))?;
+        chart.draw_series(points.iter().map(|p| Circle::new((p.0, p.1), 3, color.filled())))?;
+        let y = 24 + 22 * i as i32;
+        legend.draw(&PathElement::new(
+            vec![(4, y), (28, y)],
+            color.stroke_width(2),
+        ))?;
+        let short: String = label.chars().take(46).collect();
+        legend.draw(&Text::new(short, (34, y - 7), font.clone()))?;
+    }
+    let y = 24 + 22 * lines.len() as i32 + 8;
+    legend.draw(&Text::new(
+        "band: the 95 % interval of each point",
+        (4, y - 7),
+        font,
+    ))?;
+    root.present()?;
+    Ok(())
+}
