@@ -91,7 +91,10 @@ fn the_same_build_compares_unchanged_over_seeds() {
         }
         for j in &c.jobs {
             if j.change != Change::Unchanged {
-                flagged.push(format!("pair {i}: {} {} ratio {:?} {:?}", j.job, j.change, j.ratio, j.interval));
+                flagged.push(format!(
+                    "pair {i}: {} {} ratio {:?} {:?}",
+                    j.job, j.change, j.ratio, j.interval
+                ));
             }
         }
     }
@@ -110,12 +113,22 @@ fn a_planted_slowdown_is_flagged_slower() {
     let new = bench(&with("planted_slowdown"), 7, "slow");
     let c = compare(&base, &new, &pairing("path_bsdf", "planted_slowdown")).unwrap();
     eprintln!("{}", c.table());
-    let slow = c.jobs.iter().find(|j| j.job.ends_with("path_bsdf")).unwrap();
+    let slow = c
+        .jobs
+        .iter()
+        .find(|j| j.job.ends_with("path_bsdf"))
+        .unwrap();
     assert_eq!(slow.paired_with.as_deref(), Some("planted_slowdown"));
-    assert_eq!(slow.base_estimate, slow.new_estimate, "only the time changes");
+    assert_eq!(
+        slow.base_estimate, slow.new_estimate,
+        "only the time changes"
+    );
     assert_eq!(slow.change, Change::Slower, "{slow:?}");
     let r = slow.ratio.unwrap();
-    assert!((0.5..0.8).contains(&r), "efficiency ratio {r}, expected ≈ 0.67");
+    assert!(
+        (0.5..0.8).contains(&r),
+        "efficiency ratio {r}, expected ≈ 0.67"
+    );
     assert!(c.regressed());
     for j in c.jobs.iter().filter(|j| !j.job.ends_with("path_bsdf")) {
         assert_ne!(j.change, Change::EstimateChanged, "{j:?}");
@@ -133,10 +146,23 @@ fn a_planted_one_percent_bias_changes_the_estimate_though_its_gate_passes() {
     for s in 1..=4 {
         let base = bench(SPHERE, s, "base");
         let new = bench(&biased, s, "biased");
-        let own = new.jobs.iter().find(|j| j.estimator.starts_with("planted")).unwrap();
+        let own = new
+            .jobs
+            .iter()
+            .find(|j| j.estimator.starts_with("planted"))
+            .unwrap();
         gate_passed.push(own.verdict == furnace::gate::Verdict::Pass);
-        let c = compare(&base, &new, &pairing("path_bsdf", "planted_pdf_off_by_1_percent")).unwrap();
-        let j = c.jobs.iter().find(|j| j.job.ends_with("path_bsdf")).unwrap();
+        let c = compare(
+            &base,
+            &new,
+            &pairing("path_bsdf", "planted_pdf_off_by_1_percent"),
+        )
+        .unwrap();
+        let j = c
+            .jobs
+            .iter()
+            .find(|j| j.job.ends_with("path_bsdf"))
+            .unwrap();
         let shift = j.new_estimate / j.base_estimate - 1.0;
         assert!((-0.013..-0.007).contains(&shift), "shift {shift}");
         assert_eq!(j.change, Change::EstimateChanged, "seed {s}: {j:?}");
@@ -173,7 +199,11 @@ fn the_reader_skips_torn_and_partial_runs_and_keeps_earlier_lines() {
     std::fs::write(&path, &torn).unwrap();
     let h = History::read(&path).unwrap();
     assert_eq!(h.runs, vec![one.clone()]);
-    assert!(h.warnings.iter().any(|w| w.contains("torn")), "{:?}", h.warnings);
+    assert!(
+        h.warnings.iter().any(|w| w.contains("torn")),
+        "{:?}",
+        h.warnings
+    );
     // The next append starts on a new line: the fragment is one unreadable line.
     append(&path, &two).unwrap();
     let h = History::read(&path).unwrap();
@@ -185,9 +215,17 @@ fn the_reader_skips_torn_and_partial_runs_and_keeps_earlier_lines() {
     let text = String::from_utf8(lines).unwrap();
     let mut kept: Vec<&str> = text.lines().collect();
     kept.remove(1);
-    let h = History::parse(&format!("{}\n{}\n", String::from_utf8(good).unwrap().trim_end(), kept.join("\n")));
+    let h = History::parse(&format!(
+        "{}\n{}\n",
+        String::from_utf8(good).unwrap().trim_end(),
+        kept.join("\n")
+    ));
     assert_eq!(h.runs, vec![one]);
-    assert!(h.warnings.iter().any(|w| w.contains("ignored")), "{:?}", h.warnings);
+    assert!(
+        h.warnings.iter().any(|w| w.contains("ignored")),
+        "{:?}",
+        h.warnings
+    );
 }
 
 /// The bench suite with a larger budget, so that a signal arrives mid-run.
@@ -203,13 +241,33 @@ fn ctrl_c_or_a_kill_mid_run_leaves_the_history_intact() {
     file(&dir, "sphere.json", SPHERE);
     file(&dir, "long.json", &long_suite());
     let history = "reports/history/bench-sphere.jsonl";
-    let o = furnace(&dir, &["bench", "sphere.json", "--commit", "cafe0001", "--repeat", "2"]);
+    let o = furnace(
+        &dir,
+        &[
+            "bench",
+            "sphere.json",
+            "--commit",
+            "cafe0001",
+            "--repeat",
+            "2",
+        ],
+    );
     assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
     let before = std::fs::read(dir.join(history)).unwrap();
-    assert_eq!(History::parse(&String::from_utf8_lossy(&before)).runs.len(), 1);
+    assert_eq!(
+        History::parse(&String::from_utf8_lossy(&before)).runs.len(),
+        1
+    );
     for (signal, after_ms) in [("-INT", 700), ("-KILL", 300), ("-KILL", 900)] {
         let child = std::process::Command::new(env!("CARGO_BIN_EXE_furnace"))
-            .args(["bench", "long.json", "--commit", "cafe0002", "--repeat", "2"])
+            .args([
+                "bench",
+                "long.json",
+                "--commit",
+                "cafe0002",
+                "--repeat",
+                "2",
+            ])
             .current_dir(&dir)
             .stdout(std::process::Stdio::piped())
             .stderr(std::process::Stdio::piped())
@@ -224,7 +282,11 @@ fn ctrl_c_or_a_kill_mid_run_leaves_the_history_intact() {
         let o = child.wait_with_output().unwrap();
         if signal == "-INT" {
             assert_eq!(o.status.code(), Some(130), "{}{}", stdout(&o), stderr(&o));
-            assert!(stdout(&o).contains("nothing was recorded"), "{}", stdout(&o));
+            assert!(
+                stdout(&o).contains("nothing was recorded"),
+                "{}",
+                stdout(&o)
+            );
         }
         let now = std::fs::read(dir.join(history)).unwrap();
         assert_eq!(now, before, "after {signal} at {after_ms} ms");
@@ -257,10 +319,22 @@ fn a_full_disk_loses_no_line_and_leaves_no_fragment() {
         .output()
         .unwrap();
     assert_eq!(o.status.code(), Some(2), "{}{}", stdout(&o), stderr(&o));
-    assert!(stderr(&o).contains("the history was not appended to"), "{}", stderr(&o));
-    assert_eq!(std::fs::read(&history).unwrap(), text, "the file is as it was");
+    assert!(
+        stderr(&o).contains("the history was not appended to"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(
+        std::fs::read(&history).unwrap(),
+        text,
+        "the file is as it was"
+    );
     let h = History::read(&history).unwrap();
-    assert!(h.warnings.is_empty() && !h.runs.is_empty(), "{:?}", h.warnings);
+    assert!(
+        h.warnings.is_empty() && !h.runs.is_empty(),
+        "{:?}",
+        h.warnings
+    );
 }
 
 /// `furnace compare` of two `furnace bench` folders: the table, `compare.md` with its
@@ -284,7 +358,15 @@ fn compare_writes_its_table_markdown_and_plot_and_exits_1_on_a_slowdown() {
     assert!(stdout(&o).contains("3 unchanged"), "{}", stdout(&o));
     let o = furnace(
         &dir,
-        &["compare", "abcd0001", "abcd0003", "--pair", "path_bsdf=planted_slowdown", "--out", "c2"],
+        &[
+            "compare",
+            "abcd0001",
+            "abcd0003",
+            "--pair",
+            "path_bsdf=planted_slowdown",
+            "--out",
+            "c2",
+        ],
     );
     assert_eq!(o.status.code(), Some(1), "{}{}", stdout(&o), stderr(&o));
     assert!(stdout(&o).contains("slower"), "{}", stdout(&o));
@@ -302,7 +384,21 @@ fn compare_writes_its_table_markdown_and_plot_and_exits_1_on_a_slowdown() {
     let o = furnace(&dir, &["compare", "base", "moved.jsonl", "--out", "c3"]);
     assert_eq!(o.status.code(), Some(2), "{}{}", stdout(&o), stderr(&o));
     assert!(stderr(&o).contains("different machines"), "{}", stderr(&o));
-    let o = furnace(&dir, &["compare", "base", "moved.jsonl", "--across-machines", "--out", "c3"]);
+    let o = furnace(
+        &dir,
+        &[
+            "compare",
+            "base",
+            "moved.jsonl",
+            "--across-machines",
+            "--out",
+            "c3",
+        ],
+    );
     assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
-    assert!(stdout(&o).contains("warning: timed on different machines"), "{}", stdout(&o));
+    assert!(
+        stdout(&o).contains("warning: timed on different machines"),
+        "{}",
+        stdout(&o)
+    );
 }

@@ -44,7 +44,9 @@ pub fn bench(args: BenchArgs) -> ExitCode {
         (Some(_), _) => return bad_input("--commit is empty"),
         (None, Some(c)) => c,
         (None, None) => {
-            return bad_input("not in a git repository (or git is missing): name the commit with --commit")
+            return bad_input(
+                "not in a git repository (or git is missing): name the commit with --commit",
+            )
         }
     };
     let pool = match rayon::ThreadPoolBuilder::new()
@@ -101,7 +103,11 @@ pub fn bench(args: BenchArgs) -> ExitCode {
         .duration_since(std::time::UNIX_EPOCH)
         .map_or(0, |d| d.as_secs());
     let header = RunHeader {
-        run: format!("{unix}-{}-{:08x}", std::process::id(), seed::mix(unix ^ seed0) as u32),
+        run: format!(
+            "{unix}-{}-{:08x}",
+            std::process::id(),
+            seed::mix(unix ^ seed0) as u32
+        ),
         commit,
         dirty,
         date: iso_date(unix),

@@ -75,10 +75,16 @@ fn locate(
     };
     if let Some(file) = file {
         let h = History::read(&file).map_err(|e| e.to_string())?;
-        warnings.extend(h.warnings.iter().map(|w| format!("{}: {w}", file.display())));
-        return h.runs.last().cloned().ok_or_else(|| {
-            format!("{}: no complete benchmark run in it", file.display())
-        });
+        warnings.extend(
+            h.warnings
+                .iter()
+                .map(|w| format!("{}: {w}", file.display())),
+        );
+        return h
+            .runs
+            .last()
+            .cloned()
+            .ok_or_else(|| format!("{}: no complete benchmark run in it", file.display()));
     }
     if history.is_none() {
         let p = history_path(given)?;
@@ -131,7 +137,9 @@ pub fn compare(args: CompareArgs) -> ExitCode {
     if let Some((_, h)) = &history {
         for r in &h.runs {
             if args.options.across_machines || r.header.machine == new.header.machine {
-                runs.retain(|o| o.header.commit != r.header.commit || o.header.dirty != r.header.dirty);
+                runs.retain(|o| {
+                    o.header.commit != r.header.commit || o.header.dirty != r.header.dirty
+                });
                 runs.push(r.clone());
             }
         }
@@ -142,7 +150,7 @@ pub fn compare(args: CompareArgs) -> ExitCode {
     let keys: Vec<String> = cmp.jobs.iter().map(|j| j.job.clone()).collect();
     let title = format!("{} · efficiency across commits", base.header.suite);
     let mut files = Vec::new();
-    let plot = efficiency_plot(&title, &runs, &keys);
+    let plot = efficiency_plot(&title, &runs, &keys, &args.options.pairs);
     if let Some(svg) = &plot {
         files.push(("efficiency.svg".to_owned(), svg.clone().into_bytes()));
     }

@@ -126,7 +126,11 @@ pub enum CompareError {
 pub const METHOD: &str = "Efficiency is `1/(σ² t)`: σ² the per-sample variance of the pooled samples of all repeats, t the CPU seconds per sample (the sampling threads', `CLOCK_THREAD_CPUTIME_ID`) averaged over the K timing repeats. The ratio's interval is a delta method on the log scale: `Var(ln s²) ≈ (g₂ + 3 − (n−3)/(n−1))/n` from the samples' fourth moment (g₂ the excess kurtosis), `Var(ln t̄) = s_t²/(K t̄²)` from the repeats, summed over both runs, with Student's t at Satterthwaite's degrees of freedom, at level `1 − α/m` over the m jobs (Bonferroni). A job is slower when the whole interval is below 1/threshold, faster when it is above the threshold. The estimates are compared by Welch's t test, Holm-corrected over the jobs at family-wise α; a rejection is an estimate change, whatever the efficiency.";
 
 /// Compares `new` with `base` job by job.
-pub fn compare(base: &Run, new: &Run, options: &CompareOptions) -> Result<Comparison, CompareError> {
+pub fn compare(
+    base: &Run,
+    new: &Run,
+    options: &CompareOptions,
+) -> Result<Comparison, CompareError> {
     if !(options.slower > 1.0 && options.slower.is_finite()) {
         return Err(CompareError::Threshold(options.slower));
     }
@@ -181,7 +185,8 @@ pub fn compare(base: &Run, new: &Run, options: &CompareOptions) -> Result<Compar
     let m = matched.len();
     let welch: Vec<(f64, f64, f64)> = matched.iter().map(|(b, n)| welch(b, n)).collect();
     let p: Vec<f64> = welch.iter().map(|w| w.2).collect();
-    let holm = holm_bonferroni(&p, options.alpha).map_err(|_| CompareError::Alpha(options.alpha))?;
+    let holm =
+        holm_bonferroni(&p, options.alpha).map_err(|_| CompareError::Alpha(options.alpha))?;
     let per_job = options.alpha / m as f64;
     let jobs = matched
         .iter()
@@ -397,7 +402,9 @@ impl Comparison {
         }
         out.push_str(&format!("\n## Method\n\n{METHOD}\n"));
         if let Some(p) = plot {
-            out.push_str(&format!("\n## Efficiency across commits\n\n![efficiency]({p})\n"));
+            out.push_str(&format!(
+                "\n## Efficiency across commits\n\n![efficiency]({p})\n"
+            ));
         }
         out
     }

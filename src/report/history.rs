@@ -335,7 +335,7 @@ impl History {
         }
         let mut open: Option<(RunHeader, usize, Vec<JobStats>, usize)> = None;
         let close = |open: &mut Option<(RunHeader, usize, Vec<JobStats>, usize)>,
-                         out: &mut History| {
+                     out: &mut History| {
             if let Some((header, jobs, got, line)) = open.take() {
                 if got.len() == jobs {
                     out.runs.push(Run { header, jobs: got });
@@ -471,8 +471,7 @@ pub fn append(path: &Path, run: &Run) -> Result<(), HistoryError> {
     };
     if let Err((written, source)) = result {
         // Cut off what this write left, unless another writer appended after it.
-        if written > 0 && file.metadata().map(|m| m.len()).ok() == Some(before + written as u64)
-        {
+        if written > 0 && file.metadata().map(|m| m.len()).ok() == Some(before + written as u64) {
             let _ = file.set_len(before);
             let _ = file.sync_all();
         }

@@ -1,25 +1,44 @@
 //! The SVG of efficiency across a history's runs (plotters): one line per job through
 //! its runs' `1/(σ² t)` on a log axis, a band for each point's interval.
 
-use super::history::Run;
-use super::plots::{tick, COLOURS};
+use super::history::{JobStats, Run};
+use super::plots::COLOURS;
 use plotters::prelude::*;
 
 const SIZE: (u32, u32) = (1060, 580);
-const LEGEND_WIDTH: u32 = 330;
+const LEGEND_WIDTH: u32 = 420;
 
 /// The plot of the jobs named `keys` over `runs` (in order), or `None` when no job has an
-/// efficiency in any run.
-pub fn efficiency_plot(title: &str, runs: &[Run], keys: &[String]) -> Option<String> {
+/// efficiency in any run. `pairs` (`base estimator`, `new estimator`): where a run has
+/// no job of the base estimator, its job of the new one stands in (`furnace compare
+/// --pair`).
+pub fn efficiency_plot(
+    title: &str,
+    runs: &[Run],
+    keys: &[String],
+    pairs: &[(String, String)],
+) -> Option<String> {
     // Per job: (run index, efficiency, low, high).
-    let lines: Vec<(String, Vec<(f64, f64, f64, f64)>)> = keys
+    let lines: Vec<Line> = keys
         .iter()
         .map(|k| {
             let points = runs
                 .iter()
                 .enumerate()
                 .filter_map(|(i, r)| {
-                    let j = r.jobs.iter().find(|j| j.key() == *k)?;
+                    let j = r.jobs.iter().find(|j| j.key() == *k).or_else(|| {
+                        r.jobs.iter().find(|j| {
+                            pairs.iter().any(|(b, n)| {
+                                *n == j.estimator
+                                    && JobStats {
+                                        estimator: b.clone(),
+                                        ..(*j).clone()
+                                    }
+                                    .key()
+                                        == *k
+                            })
+                        })
+                    })?;
                     let e = j.efficiency.filter(|e| e.is_finite() && *e > 0.0)?;
                     let [lo, hi] = j.efficiency_interval.unwrap_or([e, e]);
                     Some((i as f64, e, lo.max(e * 1e-3), hi.min(e * 1e3)))
@@ -27,9 +46,11 @@ pub fn efficiency_plot(title: &str, runs: &[Run], keys: &[String]) -> Option<Str
                 .collect();
             (k.clone(), points)
         })
-        .filter(|(_, p): &(String, Vec<_>)| !p.is_empty())
+        .filter(|(_, p): &Line| !p.is_empty())
         .collect();
-    let ys = lines.iter().flat_map(|(_, p)| p.iter().flat_map(|q| [q.2, q.3]));
+    let ys = lines
+        .iter()
+        .flat_map(|(_, p)| p.iter().flat_map(|q| [q.2, q.3]));
     let (y0, y1) = ys.fold((f64::INFINITY, 0.0f64), |(a, b), y| (a.min(y), b.max(y)));
     if !(y0 > 0.0 && y1.is_finite()) {
         return None;
@@ -40,6 +61,7 @@ pub fn efficiency_plot(title: &str, runs: &[Run], keys: &[String]) -> Option<Str
     Some(svg)
 }
 
+/// A job's name and its points `(run, efficiency, low, high)`.
 type Line = (String, Vec<(f64, f64, f64, f64)>);
 
 fn draw(
@@ -79,7 +101,7 @@ fn draw(
         .x_labels(labels.len().max(2) * 2 + 1)
         .y_labels(12)
         .x_label_formatter(&at)
-        .y_label_formatter(&tick)
+        .y_label_formatter(&|v: &f64| format!("{v:.1e}"))
         .light_line_style(WHITE.mix(0.0))
         .draw()?;
     let font = ("sans-serif", 12).into_font();
@@ -88,7 +110,10 @@ fn draw(
         let mut band: Vec<(f64, f64)> = points.iter().map(|p| (p.0, p.3)).collect();
         band.extend(points.iter().rev().map(|p| (p.0, p.2)));
         if points.len() > 1 {
-            chart.draw_series(std::iter::once(Polygon::new(band, color.mix(0.15).filled())))?;
+            chart.draw_series(std::iter::once(Polygon::new(
+                band,
+                color.mix(0.15).filled(),
+            )))?;
         }
         chart.draw_series(points.iter().map(|p| {
             PathElement::new(vec![(p.0, p.2), (p.0, p.3)], color.mix(0.6).stroke_width(1))
@@ -97,13 +122,17 @@ fn draw(
             points.iter().map(|p| (p.0, p.1)),
             color.stroke_width(2),
         ))?;
-        chart.draw_series(points.iter().map(|p| Circle::new((p.0, p.1), 3, color.filled())))?;
+        chart.draw_series(
+            points
+                .iter()
+                .map(|p| Circle::new((p.0, p.1), 3, color.filled())),
+        )?;
         let y = 24 + 22 * i as i32;
         legend.draw(&PathElement::new(
             vec![(4, y), (28, y)],
             color.stroke_width(2),
         ))?;
-        let short: String = label.chars().take(46).collect();
+        let short: String = label.chars().take(64).collect();
         legend.draw(&Text::new(short, (34, y - 7), font.clone()))?;
     }
     let y = 24 + 22 * lines.len() as i32 + 8;

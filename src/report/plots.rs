@@ -133,7 +133,7 @@ pub fn error_plot(title: &str, outcomes: &[&CaseOutcome], against: Against) -> O
 
 /// A log-axis tick label at 1, 2 and 5 times a power of ten (others stay blank, so that
 /// labels do not run into each other near a decade).
-pub(super) fn tick(v: &f64) -> String {
+fn tick(v: &f64) -> String {
     let e = v.log10().floor();
     let m = v / 10f64.powf(e);
     if [1.0, 2.0, 5.0].iter().any(|t| (m - t).abs() < 0.05) {

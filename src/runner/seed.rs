@@ -101,7 +101,10 @@ mod tests {
     #[test]
     fn repeats_are_pinned() {
         assert_eq!(repeat(1, 0), 1);
-        assert_eq!([repeat(1, 1), repeat(7, 4)], [0xf0f3_8bf0_53b3_b2a2, 0x3ce3_8d76_8e77_6751]);
+        assert_eq!(
+            [repeat(1, 1), repeat(7, 4)],
+            [0xf0f3_8bf0_53b3_b2a2, 0x3ce3_8d76_8e77_6751]
+        );
     }
 
     #[test]

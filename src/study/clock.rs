@@ -25,7 +25,8 @@ mod tests {
     #[test]
     fn counts_work_not_sleep() {
         let ((), slept) = cpu_timed(|| std::thread::sleep(std::time::Duration::from_millis(50)));
-        let (x, worked) = cpu_timed(|| (0..20_000_000u64).fold(0u64, |a, i| a ^ i.wrapping_mul(a | 1)));
+        let (x, worked) =
+            cpu_timed(|| (0..20_000_000u64).fold(0u64, |a, i| a ^ i.wrapping_mul(a | 1)));
         std::hint::black_box(x);
         assert!(slept < 0.02, "sleeping cost {slept} s of CPU");
         assert!(worked > 0.0 && worked > slept, "{worked} vs {slept}");

@@ -55,7 +55,11 @@ thread_local! {
 
 impl<T: Estimator> Estimator for Slowdown<T> {
     fn name(&self) -> String {
-        format!("planted::Slowdown (×{}) — {}", self.factor, self.inner.name())
+        format!(
+            "planted::Slowdown (×{}) — {}",
+            self.factor,
+            self.inner.name()
+        )
     }
     fn applies(&self, scene: &Scene, sensor: &dyn Sensor) -> Applicability {
         self.inner.applies(scene, sensor)
