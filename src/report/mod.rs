@@ -10,6 +10,8 @@ mod folder_tests;
 mod format;
 pub mod history;
 mod history_plot;
+#[cfg(test)]
+mod history_tests;
 mod markdown;
 mod plots;
 mod summary;
