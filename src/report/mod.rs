@@ -4,6 +4,7 @@
 //! [`crate::suite`].
 
 pub mod compare;
+mod compare_text;
 mod folder;
 #[cfg(test)]
 mod folder_tests;

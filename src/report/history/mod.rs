@@ -14,18 +14,18 @@
 //! ignores a torn last line, an unreadable line and a run with lines missing, each with
 //! a warning, and never loses the lines before them.
 
+mod file;
+mod provenance;
+
+pub use file::{append, History, HistoryError, MAX_HISTORY_BYTES};
+pub use provenance::{git_commit, iso_date};
+
 use crate::gate::{CaseOutcome, Verdict};
 use crate::stats::{student_t_isf, Accumulator};
 use serde::{Deserialize, Serialize};
-use std::io::Write;
-use std::path::{Path, PathBuf};
-use thiserror::Error;
 
 /// Level of the intervals a history records.
 pub const HISTORY_LEVEL: f64 = 0.95;
-
-/// The largest history file read (256 MiB: ≈ 10⁵ runs of a dozen jobs).
-pub const MAX_HISTORY_BYTES: u64 = 256 << 20;
 
 /// Where a timing was taken: timings compare only between runs with the same one.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -41,29 +41,6 @@ pub struct Machine {
     /// The compiler that built furnace.
     pub rustc: String,
     pub furnace: String,
-}
-
-impl Machine {
-    /// This machine, sampling with `threads` threads.
-    pub fn this(threads: usize) -> Self {
-        let cpu = std::fs::read_to_string("/proc/cpuinfo")
-            .ok()
-            .and_then(|t| {
-                t.lines()
-                    .find(|l| l.starts_with("model name"))
-                    .and_then(|l| l.split_once(':'))
-                    .map(|(_, v)| v.trim().to_owned())
-            })
-            .unwrap_or_else(|| "unknown".into());
-        Self {
-            cpu,
-            cores: std::thread::available_parallelism().map_or(1, |n| n.get()),
-            threads,
-            os: format!("{}-{}", std::env::consts::OS, std::env::consts::ARCH),
-            rustc: env!("FURNACE_RUSTC_VERSION").into(),
-            furnace: env!("CARGO_PKG_VERSION").into(),
-        }
-    }
 }
 
 /// What every line of one run shares.
@@ -308,231 +285,4 @@ impl Run {
             c
         }
     }
-}
-
-/// A history file's complete runs, in the order they were appended, and what was skipped.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct History {
-    pub runs: Vec<Run>,
-    /// Lines or runs ignored, and why.
-    pub warnings: Vec<String>,
-}
-
-impl History {
-    /// Reads `text` (a history file's content); never fails: what cannot be read is
-    /// skipped with a warning.
-    pub fn parse(text: &str) -> Self {
-        let mut out = History::default();
-        let mut lines: Vec<&str> = text.split('\n').collect();
-        // Text after the last newline is a line whose write did not finish.
-        if let Some(last) = lines.pop() {
-            if !last.trim().is_empty() {
-                out.warnings.push(format!(
-                    "line {}: torn (no end of line: a write that did not finish), ignored",
-                    lines.len() + 1
-                ));
-            }
-        }
-        let mut open: Option<(RunHeader, usize, Vec<JobStats>, usize)> = None;
-        let close = |open: &mut Option<(RunHeader, usize, Vec<JobStats>, usize)>,
-                     out: &mut History| {
-            if let Some((header, jobs, got, line)) = open.take() {
-                if got.len() == jobs {
-                    out.runs.push(Run { header, jobs: got });
-                } else {
-                    out.warnings.push(format!(
-                        "line {line}: run {} has {} of its {jobs} lines, ignored",
-                        header.run,
-                        got.len()
-                    ));
-                }
-            }
-        };
-        for (i, line) in lines.iter().enumerate() {
-            if line.trim().is_empty() {
-                continue;
-            }
-            let record: JobRecord = match serde_json::from_str(line) {
-                Ok(r) => r,
-                Err(e) => {
-                    out.warnings
-                        .push(format!("line {}: unreadable ({e}), ignored", i + 1));
-                    continue;
-                }
-            };
-            let continues = open.as_ref().is_some_and(|(h, jobs, got, _)| {
-                h.run == record.header.run && record.jobs == *jobs && record.job_index == got.len()
-            });
-            if !continues {
-                close(&mut open, &mut out);
-                if record.job_index != 0 {
-                    out.warnings.push(format!(
-                        "line {}: run {} starts at its line {} of {}, ignored",
-                        i + 1,
-                        record.header.run,
-                        record.job_index + 1,
-                        record.jobs
-                    ));
-                    continue;
-                }
-                open = Some((record.header, record.jobs, Vec::new(), i + 1));
-            }
-            if let Some((_, _, got, _)) = &mut open {
-                got.push(record.job);
-            }
-        }
-        close(&mut open, &mut out);
-        out
-    }
-
-    /// Reads the history file at `path`.
-    pub fn read(path: &Path) -> Result<Self, HistoryError> {
-        let io = |source| HistoryError::Io {
-            path: path.to_owned(),
-            source,
-        };
-        let file = std::fs::File::open(path).map_err(io)?;
-        let mut bytes = Vec::new();
-        use std::io::Read;
-        file.take(MAX_HISTORY_BYTES + 1)
-            .read_to_end(&mut bytes)
-            .map_err(io)?;
-        if bytes.len() as u64 > MAX_HISTORY_BYTES {
-            return Err(HistoryError::TooLarge {
-                path: path.to_owned(),
-            });
-        }
-        Ok(Self::parse(&String::from_utf8_lossy(&bytes)))
-    }
-
-    /// The last run whose commit starts with `prefix` (at least 4 characters, or the
-    /// whole commit).
-    pub fn at_commit(&self, prefix: &str) -> Option<&Run> {
-        self.runs.iter().rev().find(|r| {
-            (prefix.len() >= 4 || prefix == r.header.commit) && r.header.commit.starts_with(prefix)
-        })
-    }
-}
-
-#[derive(Debug, Error)]
-pub enum HistoryError {
-    #[error("{}: {source}", path.display())]
-    Io {
-        path: PathBuf,
-        source: std::io::Error,
-    },
-    #[error("{}: wrote {written} of {of} bytes ({source}); the partial line was cut off again, the earlier lines are intact", path.display())]
-    Short {
-        path: PathBuf,
-        written: usize,
-        of: usize,
-        source: std::io::Error,
-    },
-    #[error("{}: larger than {} MiB", path.display(), MAX_HISTORY_BYTES >> 20)]
-    TooLarge { path: PathBuf },
-    #[error("cannot encode a history line: {0}")]
-    Encode(serde_json::Error),
-}
-
-/// Appends `run`'s lines to the history file at `path` (made, with its folder, if
-/// missing): one `write` with `O_APPEND`, then `fsync`. If the file does not end in a
-/// newline (a torn line from an earlier crash), the lines start on a new one, so the
-/// fragment stays a line of its own that readers skip. A short write (a full disk, a
-/// file-size limit) is cut back off and reported: earlier lines are never touched.
-pub fn append(path: &Path, run: &Run) -> Result<(), HistoryError> {
-    use std::os::unix::fs::FileExt;
-    let io = |source| HistoryError::Io {
-        path: path.to_owned(),
-        source,
-    };
-    let mut bytes = run.lines()?;
-    let created = !path.exists();
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(io)?;
-    }
-    let mut file = std::fs::OpenOptions::new()
-        .read(true)
-        .append(true)
-        .create(true)
-        .open(path)
-        .map_err(io)?;
-    let before = file.metadata().map_err(io)?.len();
-    if before > 0 {
-        let mut last = [0u8];
-        file.read_exact_at(&mut last, before - 1).map_err(io)?;
-        if last[0] != b'\n' {
-            bytes.insert(0, b'\n');
-        }
-    }
-    let result = match file.write(&bytes) {
-        Ok(n) if n == bytes.len() => Ok(()),
-        Ok(n) => Err((n, std::io::Error::from(std::io::ErrorKind::StorageFull))),
-        Err(e) => Err((0, e)),
-    };
-    if let Err((written, source)) = result {
-        // Cut off what this write left, unless another writer appended after it.
-        if written > 0 && file.metadata().map(|m| m.len()).ok() == Some(before + written as u64) {
-            let _ = file.set_len(before);
-            let _ = file.sync_all();
-        }
-        return Err(HistoryError::Short {
-            path: path.to_owned(),
-            written,
-            of: bytes.len(),
-            source,
-        });
-    }
-    file.sync_all().map_err(io)?;
-    if created {
-        // The new file's name is durable only once its folder is synced.
-        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            if let Ok(d) = std::fs::File::open(dir) {
-                let _ = d.sync_all();
-            }
-        }
-    }
-    Ok(())
-}
-
-/// The current commit of the git repository around the working folder, and whether the
-/// work tree has changes; `None` outside a repository (or without git).
-pub fn git_commit() -> Option<(String, bool)> {
-    let out = std::process::Command::new("git")
-        .args(["rev-parse", "HEAD"])
-        .stderr(std::process::Stdio::null())
-        .output()
-        .ok()?;
-    if !out.status.success() {
-        return None;
-    }
-    let commit = String::from_utf8(out.stdout).ok()?.trim().to_owned();
-    let dirty = std::process::Command::new("git")
-        .args(["status", "--porcelain", "--untracked-files=no"])
-        .stderr(std::process::Stdio::null())
-        .output()
-        .ok()
-        .is_some_and(|o| o.status.success() && !o.stdout.is_empty());
-    Some((commit, dirty))
-}
-
-/// A UTC time as ISO 8601 (`2026-12-15T12:00:00Z`), from seconds since 1970: the civil
-/// date by Hinnant's `civil_from_days` ("chrono-Compatible Low-Level Date Algorithms").
-pub fn iso_date(unix_seconds: u64) -> String {
-    let days = (unix_seconds / 86_400) as i64;
-    let secs = unix_seconds % 86_400;
-    let z = days + 719_468;
-    let era = z.div_euclid(146_097);
-    let doe = z - era * 146_097;
-    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
-    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-    let mp = (5 * doy + 2) / 153;
-    let d = doy - (153 * mp + 2) / 5 + 1;
-    let m = if mp < 10 { mp + 3 } else { mp - 9 };
-    let y = yoe + era * 400 + i64::from(m <= 2);
-    format!(
-        "{y:04}-{m:02}-{d:02}T{:02}:{:02}:{:02}Z",
-        secs / 3600,
-        secs / 60 % 60,
-        secs % 60
-    )
 }
