@@ -1,12 +1,14 @@
 //! The SVG of efficiency across a history's runs (plotters): one line per job through
-//! its runs' `1/(σ² t)` on a log axis, a band for each point's interval.
+//! its runs' `1/(σ² t)`, each relative to the job's first run (so that jobs whose
+//! efficiencies differ by decades share one linear axis, and a 10 % loss reads as 0.9),
+//! a band for each point's interval.
 
 use super::history::{JobStats, Run};
 use super::plots::COLOURS;
 use plotters::prelude::*;
 
 const SIZE: (u32, u32) = (1060, 580);
-const LEGEND_WIDTH: u32 = 420;
+const LEGEND_WIDTH: u32 = 470;
 
 /// The plot of the jobs named `keys` over `runs` (in order), or `None` when no job has an
 /// efficiency in any run. `pairs` (`base estimator`, `new estimator`): where a run has
@@ -43,8 +45,15 @@ pub fn efficiency_plot(
                     let [lo, hi] = j.efficiency_interval.unwrap_or([e, e]);
                     Some((i as f64, e, lo.max(e * 1e-3), hi.min(e * 1e3)))
                 })
-                .collect();
-            (k.clone(), points)
+                .collect::<Vec<_>>();
+            // Relative to the job's first run; the legend gives that run's value.
+            let first = points.first().map_or(1.0, |p| p.1);
+            let points = points
+                .iter()
+                .map(|&(x, e, lo, hi)| (x, e / first, lo / first, hi / first))
+                .collect::<Vec<_>>();
+            let k = format!("{k} (1 = {})", super::fmt_number(Some(first), 3));
+            (k, points)
         })
         .filter(|(_, p): &Line| !p.is_empty())
         .collect();
@@ -55,9 +64,18 @@ pub fn efficiency_plot(
     if !(y0 > 0.0 && y1.is_finite()) {
         return None;
     }
+    let (y0, y1) = (y0.min(1.0), y1.max(1.0));
+    let pad = 0.08 * (y1 - y0).max(0.05);
     let labels: Vec<String> = runs.iter().map(Run::label).collect();
     let mut svg = String::new();
-    draw(&mut svg, title, &lines, &labels, (y0 / 1.5, y1 * 1.5)).ok()?;
+    draw(
+        &mut svg,
+        title,
+        &lines,
+        &labels,
+        ((y0 - pad).max(0.0), y1 + pad),
+    )
+    .ok()?;
     Some(svg)
 }
 
@@ -85,7 +103,7 @@ fn draw(
         .margin(14)
         .x_label_area_size(44)
         .y_label_area_size(78)
-        .build_cartesian_2d(-0.3..(n - 0.7), (y0..y1).log_scale())?;
+        .build_cartesian_2d(-0.3..(n - 0.7), y0..y1)?;
     let at = |v: &f64| {
         let i = v.round();
         if (v - i).abs() < 1e-6 && i >= 0.0 {
@@ -97,14 +115,20 @@ fn draw(
     chart
         .configure_mesh()
         .x_desc("commit (in the order benchmarked)")
-        .y_desc("efficiency 1/(σ² t), CPU seconds")
+        .y_desc("efficiency 1/(σ² t) relative to the job's first commit")
         .x_labels(labels.len().max(2) * 2 + 1)
         .y_labels(12)
         .x_label_formatter(&at)
-        .y_label_formatter(&|v: &f64| format!("{v:.1e}"))
+        .y_label_formatter(&|v: &f64| format!("{v:.2}"))
         .light_line_style(WHITE.mix(0.0))
         .draw()?;
-    let font = ("sans-serif", 12).into_font();
+    chart.draw_series(DashedLineSeries::new(
+        [(-0.3, 1.0), (n - 0.7, 1.0)],
+        6,
+        4,
+        BLACK.mix(0.5).stroke_width(1),
+    ))?;
+    let font = ("sans-serif", 11).into_font();
     for (i, (label, points)) in lines.iter().enumerate() {
         let color = COLOURS[i % COLOURS.len()].to_rgba();
         let mut band: Vec<(f64, f64)> = points.iter().map(|p| (p.0, p.3)).collect();
@@ -132,7 +156,7 @@ fn draw(
             vec![(4, y), (28, y)],
             color.stroke_width(2),
         ))?;
-        let short: String = label.chars().take(64).collect();
+        let short: String = label.chars().take(76).collect();
         legend.draw(&Text::new(short, (34, y - 7), font.clone()))?;
     }
     let y = 24 + 22 * lines.len() as i32 + 8;
