@@ -402,3 +402,38 @@ fn compare_writes_its_table_markdown_and_plot_and_exits_1_on_a_slowdown() {
         stdout(&o)
     );
 }
+
+/// `bench` and `compare` document themselves with an example, and bad input exits 2.
+#[test]
+fn bench_and_compare_have_help_and_refuse_bad_input() {
+    let dir = scratch("bench-help");
+    for cmd in ["bench", "compare"] {
+        let o = furnace(&dir, &[cmd, "--help"]);
+        assert_eq!(o.status.code(), Some(0), "{cmd}");
+        assert!(stdout(&o).contains("Example"), "`furnace {cmd} --help`");
+    }
+    file(&dir, "sphere.json", SPHERE);
+    let o = furnace(
+        &dir,
+        &["bench", "sphere.json", "--repeat", "1", "--commit", "x"],
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("--repeat 1 is outside [2, 1000]"),
+        "{}",
+        stderr(&o)
+    );
+    let o = furnace(
+        &dir,
+        &["compare", "nowhere", "else", "--history", "none.jsonl"],
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("none.jsonl"), "{}", stderr(&o));
+    let o = furnace(&dir, &["compare", "a", "b", "--pair", "path_bsdf"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("BASE_ESTIMATOR=NEW_ESTIMATOR"),
+        "{}",
+        stderr(&o)
+    );
+}
