@@ -2,7 +2,6 @@
 
 use super::compare::{Change, Comparison, METHOD};
 use super::format::{fmt_number, md_text, plain_text};
-use super::history::RunHeader;
 
 impl Comparison {
     fn rows(&self, text: &dyn Fn(&str) -> String) -> Vec<[String; 6]> {
@@ -34,9 +33,9 @@ impl Comparison {
     fn head(&self) -> String {
         format!(
             "{} ({}) → {} ({}); slower than ×{} flagged at family-wise α = {}",
-            label(&self.base),
+            self.base.label(),
             self.base.date,
-            label(&self.new),
+            self.new.label(),
             self.new.date,
             self.slower,
             self.alpha
@@ -115,14 +114,5 @@ impl Comparison {
             ));
         }
         out
-    }
-}
-
-fn label(h: &RunHeader) -> String {
-    let c: String = h.commit.chars().take(10).collect();
-    if h.dirty {
-        format!("{c}+")
-    } else {
-        c
     }
 }

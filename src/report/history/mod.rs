@@ -63,6 +63,18 @@ pub struct RunHeader {
     pub repeats: u32,
 }
 
+impl RunHeader {
+    /// The commit, shortened to 10 characters, with `+` when the work tree was dirty.
+    pub fn label(&self) -> String {
+        let c: String = self.commit.chars().take(10).collect();
+        if self.dirty {
+            format!("{c}+")
+        } else {
+            c
+        }
+    }
+}
+
 /// One job's numbers pooled over a run's repeats.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct JobStats {
@@ -278,11 +290,6 @@ impl Run {
 
     /// The commit, shortened, with `+` when the work tree was dirty.
     pub fn label(&self) -> String {
-        let c: String = self.header.commit.chars().take(10).collect();
-        if self.header.dirty {
-            format!("{c}+")
-        } else {
-            c
-        }
+        self.header.label()
     }
 }
