@@ -10,7 +10,7 @@
 
 use super::clock::cpu_timed;
 use super::{next_round, JobPlan, Stopped, StudyError};
-use crate::estimators::{sample_batch, BatchRecord, BatchTally, Estimate, Estimator};
+use crate::estimators::{sample_batch_until, BatchRecord, BatchTally, Estimate, Estimator};
 use crate::runner::{self, RunError, Tally};
 use crate::scene::Scene;
 use crate::sensors::Sensor;
@@ -108,30 +108,47 @@ impl Source for Live<'_> {
         // each other.
         let items = (from..to).flat_map(|b| (0..plan.replicas).map(move |r| (r, b)));
         let mut failed = None;
+        // A replica whose batch was abandoned mid-way (a stop inside it) folds none of its
+        // later batches: a replica's batches are folded in order, without gaps.
+        let mut broken = vec![false; plan.replicas as usize];
         let complete = runner::in_order(
             items,
             self.group(),
             |&(r, b)| {
                 // The batch's time is the CPU time of the thread that sampled it.
-                let (mut rec, cpu) = cpu_timed(|| {
-                    sample_batch(self.scene, self.sensor, self.estimator, &plan.replica(r), b)
+                let (rec, cpu) = cpu_timed(|| {
+                    sample_batch_until(
+                        self.scene,
+                        self.sensor,
+                        self.estimator,
+                        &plan.replica(r),
+                        b,
+                        self.stop,
+                    )
                 });
-                rec.tally.seconds = cpu;
-                (self.sampled)(rec.samples);
+                let rec = rec.map(|mut rec| {
+                    rec.tally.seconds = cpu;
+                    rec
+                });
+                if let Some(rec) = &rec {
+                    (self.sampled)(rec.samples);
+                }
                 rec
             },
-            |&(r, _), rec| {
-                if failed.is_none() {
+            |&(r, _), rec| match rec {
+                Some(rec) if failed.is_none() && !broken[r as usize] => {
                     if let Err(e) = fold(r, rec) {
                         failed = Some(e);
                     }
                 }
+                Some(_) => {}
+                None => broken[r as usize] = true,
             },
             self.stop,
         );
         match failed {
             Some(e) => Err(e),
-            None => Ok(complete),
+            None => Ok(complete && !broken.contains(&true)),
         }
     }
 }
@@ -201,13 +218,30 @@ impl Replica {
         let Some(t) = &self.tally else {
             return (0.0, 0, 0.0);
         };
+        let unit = error_unit(expected);
         let mut sq = 0.0;
         let mut k = 0;
         for (a, e) in t.values.iter().zip(expected) {
-            sq += (a.mean() - e).powi(2);
+            sq += ((a.mean() - e) / unit).powi(2);
             k += 1;
         }
         (sq, k, t.seconds)
+    }
+}
+
+/// The unit squared errors are summed in: the power of two nearest the largest expected
+/// value (1 when they are all 0), so that the squares of values near the ends of f64's
+/// range (an `Le` of 1e±300) neither overflow nor underflow. A power of two: exact.
+fn error_unit(expected: &[f64]) -> f64 {
+    let largest = expected
+        .iter()
+        .map(|e| e.abs())
+        .filter(|e| e.is_finite())
+        .fold(0.0f64, f64::max);
+    if largest > 0.0 {
+        2f64.powi(largest.log2().round() as i32)
+    } else {
+        1.0
     }
 }
 
@@ -329,7 +363,9 @@ fn curve(plan: &JobPlan, replicas: &[Replica], done: u64, expected: &[f64]) -> V
     if done == 0 || replicas.is_empty() {
         return Vec::new();
     }
-    let scale = (expected.iter().map(|e| e * e).sum::<f64>() / expected.len() as f64).sqrt();
+    let unit = error_unit(expected);
+    let scale =
+        (expected.iter().map(|e| (e / unit).powi(2)).sum::<f64>() / expected.len() as f64).sqrt();
     let point = |samples: u64, parts: &mut dyn Iterator<Item = (f64, usize, f64)>| {
         let (mut sq, mut k, mut seconds) = (0.0, 0usize, 0.0);
         for (s, n, t) in parts {
@@ -340,7 +376,7 @@ fn curve(plan: &JobPlan, replicas: &[Replica], done: u64, expected: &[f64]) -> V
         let rmse = (sq / k.max(1) as f64).sqrt();
         CurvePoint {
             samples,
-            rmse,
+            rmse: rmse * unit,
             relative_rmse: (scale > 0.0).then(|| rmse / scale),
             seconds: seconds / replicas.len() as f64,
         }
