@@ -26,6 +26,14 @@ const SPHERE: &str = include_str!("bench/sphere.json");
 /// Repeats per benchmark (the CLI's default).
 const REPEATS: u32 = 5;
 
+/// Held by every test here that times or loads the cores, so that one test's sampling
+/// (or its subprocess) does not slow another's timed batches: they run one at a time.
+static CORES: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+fn cores() -> std::sync::MutexGuard<'static, ()> {
+    CORES.lock().unwrap_or_else(|e| e.into_inner())
+}
+
 /// `SPHERE` with `path_bsdf` replaced by `estimator` (at the same place, so the same
 /// seeds: the runs share their random streams).
 fn with(estimator: &str) -> String {
@@ -34,30 +42,50 @@ fn with(estimator: &str) -> String {
 
 /// A benchmark of `text` at first seed `seed`, as `furnace bench` makes it.
 fn bench(text: &str, seed0: u64, commit: &str) -> Run {
-    let suite = ResolvedSuite::from_text(text.to_owned(), Path::new("sphere.json")).unwrap();
+    benches(&[(text, seed0, commit)]).remove(0)
+}
+
+/// Benchmarks of several builds (suite texts here) whose repeats take turns (repeat 1
+/// of each, then repeat 2 of each, …), as two builds benchmarked in turns on one
+/// runner: a change of the machine's load mid-way then slows both alike.
+fn benches(which: &[(&str, u64, &str)]) -> Vec<Run> {
+    let suites: Vec<ResolvedSuite> = which
+        .iter()
+        .map(|(text, ..)| {
+            ResolvedSuite::from_text((*text).to_owned(), Path::new("sphere.json")).unwrap()
+        })
+        .collect();
     let stop = AtomicBool::new(false);
-    let runs: Vec<_> = (0..REPEATS)
-        .map(|k| {
+    let mut runs: Vec<Vec<_>> = vec![Vec::new(); which.len()];
+    for k in 0..REPEATS {
+        for (i, (suite, (_, seed0, _))) in suites.iter().zip(which).enumerate() {
             let options = RunOptions {
-                seed: seed::repeat(seed0, k),
+                seed: seed::repeat(*seed0, k),
                 stop: &stop,
                 family: None,
             };
-            run_suite(&suite, &options, &Quiet).unwrap()
+            runs[i].push(run_suite(suite, &options, &Quiet).unwrap());
+        }
+    }
+    suites
+        .iter()
+        .zip(which)
+        .zip(&runs)
+        .map(|((suite, (_, seed0, commit)), repeats)| {
+            let header = RunHeader {
+                run: format!("{commit}-{seed0}"),
+                commit: (*commit).into(),
+                dirty: false,
+                date: "2026-12-15T00:00:00Z".into(),
+                machine: Machine::this(rayon::current_num_threads()),
+                suite: suite.suite.name.clone(),
+                suite_digest: fnv1a_hex(suite.text.as_bytes()),
+                seed: *seed0,
+                repeats: REPEATS,
+            };
+            Run::from_repeats(header, repeats)
         })
-        .collect();
-    let header = RunHeader {
-        run: format!("{commit}-{seed0}"),
-        commit: commit.into(),
-        dirty: false,
-        date: "2026-12-15T00:00:00Z".into(),
-        machine: Machine::this(rayon::current_num_threads()),
-        suite: suite.suite.name.clone(),
-        suite_digest: fnv1a_hex(suite.text.as_bytes()),
-        seed: seed0,
-        repeats: REPEATS,
-    };
-    Run::from_repeats(header, &runs)
+        .collect()
 }
 
 fn pairing(base: &str, new: &str) -> CompareOptions {
@@ -74,6 +102,7 @@ fn pairing(base: &str, new: &str) -> CompareOptions {
 /// significant 10 % change).
 #[test]
 fn the_same_build_compares_unchanged_over_seeds() {
+    let _cores = cores();
     let pairs = 8;
     let mut flagged = Vec::new();
     let mut jobs = 0;
@@ -109,10 +138,24 @@ fn the_same_build_compares_unchanged_over_seeds() {
 /// slower, with a ratio near 1/1.5; the other jobs stay unchanged.
 #[test]
 fn a_planted_slowdown_is_flagged_slower() {
-    let base = bench(SPHERE, 7, "base");
-    let new = bench(&with("planted_slowdown"), 7, "slow");
+    let _cores = cores();
+    let slow = with("planted_slowdown");
+    let mut runs = benches(&[(SPHERE, 7, "base"), (&slow, 7, "slow")]);
+    let (base, new) = (runs.remove(0), runs.remove(0));
     let c = compare(&base, &new, &pairing("path_bsdf", "planted_slowdown")).unwrap();
     eprintln!("{}", c.table());
+    for (what, run) in [("base", &base), ("slow", &new)] {
+        let times: Vec<String> = run.jobs[0]
+            .times
+            .iter()
+            .map(|t| format!("{:.0}", t * 1e9))
+            .collect();
+        eprintln!(
+            "{what} {} CPU ns per sample, repeats: {}",
+            run.jobs[0].estimator,
+            times.join(" ")
+        );
+    }
     let slow = c
         .jobs
         .iter()
@@ -141,6 +184,7 @@ fn a_planted_slowdown_is_flagged_slower() {
 /// change at every seed tried. The gate's pass rate over the seeds is printed.
 #[test]
 fn a_planted_one_percent_bias_changes_the_estimate_though_its_gate_passes() {
+    let _cores = cores();
     let biased = with("planted_pdf_off_by_1_percent");
     let mut gate_passed = Vec::new();
     for s in 1..=4 {
@@ -179,6 +223,7 @@ fn a_planted_one_percent_bias_changes_the_estimate_though_its_gate_passes() {
 /// an append after a torn line starts on a line of its own.
 #[test]
 fn the_reader_skips_torn_and_partial_runs_and_keeps_earlier_lines() {
+    let _cores = cores();
     let dir = scratch("history-torn");
     let path = dir.join("h.jsonl");
     let one = bench(SPHERE, 3, "aaaa0001");
@@ -237,6 +282,7 @@ fn long_suite() -> String {
 /// (SIGKILL) at any moment leaves the earlier lines as they were.
 #[test]
 fn ctrl_c_or_a_kill_mid_run_leaves_the_history_intact() {
+    let _cores = cores();
     let dir = scratch("history-signal");
     file(&dir, "sphere.json", SPHERE);
     file(&dir, "long.json", &long_suite());
@@ -298,6 +344,7 @@ fn ctrl_c_or_a_kill_mid_run_leaves_the_history_intact() {
 /// what it was.
 #[test]
 fn a_full_disk_loses_no_line_and_leaves_no_fragment() {
+    let _cores = cores();
     let dir = scratch("history-full");
     file(&dir, "sphere.json", SPHERE);
     let history = dir.join("h.jsonl");
@@ -337,18 +384,21 @@ fn a_full_disk_loses_no_line_and_leaves_no_fragment() {
     );
 }
 
-/// `furnace compare` of two `furnace bench` folders: the table, `compare.md` with its
-/// method, the plot over the history's commits, and exit 1 for a slowdown; runs from
+/// `furnace compare` of two `furnace bench` folders and of two commits of the history:
+/// the table, `compare.md` with its method, the plot over the history's three commits,
+/// exit 0 for the same build and 1 for a moved estimate (the planted 1 % bias: what the
+/// timing does there varies with the machine's load, the estimate does not); runs from
 /// different machines are refused unless `--across-machines`.
 #[test]
-fn compare_writes_its_table_markdown_and_plot_and_exits_1_on_a_slowdown() {
+fn compare_writes_its_table_markdown_and_plot_and_exits_1_on_a_change() {
+    let _cores = cores();
     let dir = scratch("compare-cli");
     file(&dir, "sphere.json", SPHERE);
-    file(&dir, "slow.json", &with("planted_slowdown"));
+    file(&dir, "biased.json", &with("planted_pdf_off_by_1_percent"));
     for (suite, commit, out) in [
         ("sphere.json", "abcd0001", "base"),
         ("sphere.json", "abcd0002", "same"),
-        ("slow.json", "abcd0003", "slow"),
+        ("biased.json", "abcd0003", "biased"),
     ] {
         let o = furnace(&dir, &["bench", suite, "--commit", commit, "--out", out]);
         assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
@@ -363,13 +413,13 @@ fn compare_writes_its_table_markdown_and_plot_and_exits_1_on_a_slowdown() {
             "abcd0001",
             "abcd0003",
             "--pair",
-            "path_bsdf=planted_slowdown",
+            "path_bsdf=planted_pdf_off_by_1_percent",
             "--out",
             "c2",
         ],
     );
     assert_eq!(o.status.code(), Some(1), "{}{}", stdout(&o), stderr(&o));
-    assert!(stdout(&o).contains("slower"), "{}", stdout(&o));
+    assert!(stdout(&o).contains("estimate changed"), "{}", stdout(&o));
     let md = std::fs::read_to_string(dir.join("c2/compare.md")).unwrap();
     assert!(md.contains("delta method") && md.contains("Welch"), "{md}");
     let svg = std::fs::read_to_string(dir.join("c2/efficiency.svg")).unwrap();
@@ -406,6 +456,7 @@ fn compare_writes_its_table_markdown_and_plot_and_exits_1_on_a_slowdown() {
 /// `bench` and `compare` document themselves with an example, and bad input exits 2.
 #[test]
 fn bench_and_compare_have_help_and_refuse_bad_input() {
+    let _cores = cores();
     let dir = scratch("bench-help");
     for cmd in ["bench", "compare"] {
         let o = furnace(&dir, &[cmd, "--help"]);

@@ -201,6 +201,9 @@ pub struct CompareCli {
     /// Family-wise false-alarm rate over the jobs, of each test (efficiency, estimates).
     #[arg(long, default_value_t = crate::report::compare::DEFAULT_ALPHA)]
     alpha: f64,
+    /// Relative standard deviation by which a whole run's times may be off on a shared machine (added to each run's time uncertainty; 0 trusts the repeats alone).
+    #[arg(long, default_value_t = crate::report::compare::DEFAULT_DRIFT)]
+    drift: f64,
     /// Compare runs timed on different machines (with a warning).
     #[arg(long)]
     across_machines: bool,
@@ -219,6 +222,7 @@ impl From<CompareCli> for CompareArgs {
             options: CompareOptions {
                 slower: c.slower,
                 alpha: c.alpha,
+                drift: c.drift,
                 across_machines: c.across_machines,
                 pairs: c.pair,
             },

@@ -4,8 +4,11 @@
 //! - **Efficiency.** The ratio `E_new/E_base` of `E = 1/(σ² t)`, with a two-sided interval
 //!   on the log scale: `ln r = ln s²_b − ln s²_n + ln t̄_b − ln t̄_n`, each variance term
 //!   by the delta method on the fourth moment, each time term from its run's `K` timing
-//!   repeats, Student's t with Satterthwaite's degrees of freedom
-//!   ([`super::history::log_interval`]). The level is `1 − α/m` over the `m` jobs
+//!   repeats plus `drift²` (a whole run's times off by a change of load, which its
+//!   repeats cannot see), Student's t with Satterthwaite's degrees of freedom
+//!   ([`super::history::log_interval`]); when both runs drew the same samples (one
+//!   seed, the same estimate and variance to the last bit) the variance ratio is exactly
+//!   1 and only the time terms remain. The level is `1 − α/m` over the `m` jobs
 //!   (Bonferroni). A job is *slower* when the whole interval lies below `1/threshold`,
 //!   *faster* when it lies above `threshold`.
 //! - **Estimates.** Welch's t test of equal means (Welch 1947), Holm-corrected over the
@@ -27,6 +30,10 @@ pub struct CompareOptions {
     pub slower: f64,
     /// Family-wise false-alarm rate over the jobs, for each of the two tests.
     pub alpha: f64,
+    /// The relative standard deviation by which a whole run's times may be off on a
+    /// shared machine (a change of load between two runs, which the repeats of one run
+    /// cannot see): added to each run's `Var(ln t̄)` as `drift²`.
+    pub drift: f64,
     /// Compare runs timed on different machines (with a warning).
     pub across_machines: bool,
     /// `(base estimator, new estimator)`: jobs of the first in the base run are compared
@@ -39,6 +46,7 @@ impl Default for CompareOptions {
         Self {
             slower: DEFAULT_SLOWER,
             alpha: DEFAULT_ALPHA,
+            drift: DEFAULT_DRIFT,
             across_machines: false,
             pairs: Vec::new(),
         }
@@ -49,6 +57,9 @@ impl Default for CompareOptions {
 pub const DEFAULT_SLOWER: f64 = 1.1;
 /// The default family-wise α of each test.
 pub const DEFAULT_ALPHA: f64 = 0.01;
+/// The default drift: 5 %, above the 1.6–4.7 % measured between back-to-back runs of one
+/// build on two shared cores (`tests/bench_tracking.rs` and the README say how).
+pub const DEFAULT_DRIFT: f64 = 0.05;
 
 /// What changed in a job.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -81,6 +92,9 @@ pub struct JobComparison {
     pub paired_with: Option<String>,
     pub base_efficiency: Option<f64>,
     pub new_efficiency: Option<f64>,
+    /// Both runs drew the same samples (same seed, estimate and variance to the last
+    /// bit): the variance ratio is exactly 1, and the interval is the time's alone.
+    pub same_samples: bool,
     /// `E_new / E_base` and its interval at level `level`.
     pub ratio: Option<f64>,
     pub interval: Option<[f64; 2]>,
@@ -115,6 +129,8 @@ pub enum CompareError {
     Threshold(f64),
     #[error("--alpha {0} is outside (0, 1)")]
     Alpha(f64),
+    #[error("--drift {0} is outside [0, 1)")]
+    Drift(f64),
     #[error("the runs were timed on different machines ({0}); timings compare only on one (--across-machines compares them anyway)")]
     Machines(String),
     #[error("the runs have no job in common")]
@@ -122,7 +138,7 @@ pub enum CompareError {
 }
 
 /// The method statement `compare.md` gives.
-pub const METHOD: &str = "Efficiency is `1/(σ² t)`: σ² the per-sample variance of the pooled samples of all repeats, t the CPU seconds per sample (the sampling threads', `CLOCK_THREAD_CPUTIME_ID`) averaged over the K timing repeats. The ratio's interval is a delta method on the log scale: `Var(ln s²) ≈ (g₂ + 3 − (n−3)/(n−1))/n` from the samples' fourth moment (g₂ the excess kurtosis), `Var(ln t̄) = s_t²/(K t̄²)` from the repeats, summed over both runs, with Student's t at Satterthwaite's degrees of freedom, at level `1 − α/m` over the m jobs (Bonferroni). A job is slower when the whole interval is below 1/threshold, faster when it is above the threshold. The estimates are compared by Welch's t test, Holm-corrected over the jobs at family-wise α; a rejection is an estimate change, whatever the efficiency.";
+pub const METHOD: &str = "Efficiency is `1/(σ² t)`: σ² the per-sample variance of the pooled samples of all repeats, t the CPU seconds per sample (the sampling threads', `CLOCK_THREAD_CPUTIME_ID`) averaged over the K timing repeats. The ratio's interval is a delta method on the log scale: `Var(ln s²) ≈ (g₂ + 3 − (n−3)/(n−1))/n` from the samples' fourth moment (g₂ the excess kurtosis), `Var(ln t̄) = s_t²/(K t̄²)` from the repeats plus `drift²` for a change of the machine's load between runs (which the repeats cannot see; `--drift`, 5 % by default), summed over both runs (when both drew the same samples, from one seed, to the last bit, the variance ratio is exactly 1 and only the time terms remain), with Student's t at Satterthwaite's degrees of freedom, at level `1 − α/m` over the m jobs (Bonferroni). A job is slower when the whole interval is below 1/threshold, faster when it is above the threshold. The estimates are compared by Welch's t test, Holm-corrected over the jobs at family-wise α; a rejection is an estimate change, whatever the efficiency.";
 
 /// Compares `new` with `base` job by job.
 pub fn compare(
@@ -135,6 +151,9 @@ pub fn compare(
     }
     if !(options.alpha > 0.0 && options.alpha < 1.0) {
         return Err(CompareError::Alpha(options.alpha));
+    }
+    if !(options.drift >= 0.0 && options.drift < 1.0) {
+        return Err(CompareError::Drift(options.drift));
     }
     let mut warnings = Vec::new();
     if base.header.machine != new.header.machine {
@@ -192,7 +211,12 @@ pub fn compare(
         .zip(&welch)
         .enumerate()
         .map(|(i, ((b, n), &(t, dof, p_value)))| {
-            let (ratio, interval) = ratio(b, n, per_job);
+            // Same seeds, and the same samples to the last bit: the same variance.
+            let same_samples = base.header.seed == new.header.seed
+                && b.samples == n.samples
+                && b.estimate.to_bits() == n.estimate.to_bits()
+                && b.variance.to_bits() == n.variance.to_bits();
+            let (ratio, interval) = ratio(b, n, same_samples, options.drift, per_job);
             let change = if holm.rejected[i] {
                 Change::EstimateChanged
             } else {
@@ -204,6 +228,7 @@ pub fn compare(
             };
             JobComparison {
                 job: b.key(),
+                same_samples,
                 paired_with: (n.estimator != b.estimator).then(|| n.estimator.clone()),
                 base_efficiency: b.efficiency,
                 new_efficiency: n.efficiency,
@@ -266,20 +291,26 @@ fn welch(b: &JobStats, n: &JobStats) -> (f64, f64, f64) {
 }
 
 /// `E_new/E_base` and its two-sided `1 − alpha` interval (see the module).
-fn ratio(b: &JobStats, n: &JobStats, alpha: f64) -> (Option<f64>, Option<[f64; 2]>) {
+/// With `same_samples` (both runs drew the same samples: the variance ratio is exactly
+/// 1), only the time terms remain.
+fn ratio(
+    b: &JobStats,
+    n: &JobStats,
+    same_samples: bool,
+    drift: f64,
+    alpha: f64,
+) -> (Option<f64>, Option<[f64; 2]>) {
     let (Some(eb), Some(en)) = (b.efficiency, n.efficiency) else {
         return (None, None);
     };
     let r = en / eb;
-    let h = log_interval(
-        &[
-            (b.log_variance_var, f64::INFINITY),
-            (n.log_variance_var, f64::INFINITY),
-            b.log_time_var(),
-            n.log_time_var(),
-        ],
-        alpha,
-    );
+    let drift = (drift * drift, f64::INFINITY);
+    let mut parts = vec![b.log_time_var(), n.log_time_var(), drift, drift];
+    if !same_samples {
+        parts.push((b.log_variance_var, f64::INFINITY));
+        parts.push((n.log_variance_var, f64::INFINITY));
+    }
+    let h = log_interval(&parts, alpha);
     (Some(r), h.map(|h| [r * (-h).exp(), r * h.exp()]))
 }
 
