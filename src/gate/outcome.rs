@@ -342,7 +342,14 @@ mod replica_tests {
         let mut odd = same.clone();
         odd[3] = replica(3, 2.0);
         let why = replicas_disagree(&odd, 1e-4).expect("a replica of 4× the variance");
-        assert!(why.contains("replicas disagree on the variance of value 0"), "{why}");
-        assert_eq!(replicas_disagree(&same[..1], 1e-4), None, "one replica: no test");
+        assert!(
+            why.contains("replicas disagree on the variance of value 0"),
+            "{why}"
+        );
+        assert_eq!(
+            replicas_disagree(&same[..1], 1e-4),
+            None,
+            "one replica: no test"
+        );
     }
 }
