@@ -1,6 +1,6 @@
 //! SVG plots of a case's convergence (plotters, SVG backend): relative RMSE against the
 //! sample count on log–log axes with each estimator's best-fitting `N^(−1/2)` line, and
-//! relative RMSE against one thread's time, all estimators of the case on one plot.
+//! relative RMSE against CPU time, all estimators of the case on one plot.
 
 use crate::gate::CaseOutcome;
 use plotters::prelude::*;
@@ -10,7 +10,7 @@ const SIZE: (u32, u32) = (1060, 580);
 const LEGEND_WIDTH: u32 = 290;
 
 /// Distinct colours that read on white (Tableau 10).
-const COLOURS: [RGBColor; 10] = [
+pub(super) const COLOURS: [RGBColor; 10] = [
     RGBColor(31, 119, 180),
     RGBColor(255, 127, 14),
     RGBColor(44, 160, 44),
@@ -172,7 +172,7 @@ fn draw(
         .configure_mesh()
         .x_desc(match against {
             Against::Samples => "samples per replica N",
-            Against::Seconds => "time per replica, one thread (s)",
+            Against::Seconds => "CPU time per replica (s)",
         })
         .y_desc("relative RMSE over replicas")
         .x_labels(12)
