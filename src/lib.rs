@@ -76,6 +76,7 @@ pub mod components;
 pub mod estimators;
 pub mod gate;
 pub mod operators;
+pub mod export;
 pub mod report;
 pub mod runner;
 pub mod scene;

@@ -5,6 +5,8 @@
 
 mod check;
 mod components;
+mod export;
+mod external;
 mod list;
 mod merge;
 mod progress;
@@ -186,6 +188,64 @@ pub enum Command {
         after_help = "Examples:\n  furnace check-bsdf                                           # lists the BSDFs\n  furnace check-bsdf planted-adjoint-without-shading-factor --pictures /tmp/p\n\nExit status: 0 pass, 1 fail or inconclusive, 2 bad input."
     )]
     CheckBsdf(components::ComponentArgs),
+    /// Writes every case × sensor of a suite in a renderer's scene format, with the expected values and a manifest.
+    #[command(
+        after_help = "Examples:\n  furnace export suites/mitsuba.json --to mitsuba3      # writes exports/mitsuba-mitsuba3/\n  furnace export suites/mitsuba.json --to pbrt-v4 --out /tmp/pbrt\n\nWhat a format cannot say (a collimated beam, a radiance meter in pbrt-v4, …) is listed per case with the reason, in the output and in manifest.json. Exit status: 0 written, 2 bad input or nothing exportable."
+    )]
+    Export {
+        /// The suite file.
+        suite: PathBuf,
+        /// The renderer's format.
+        #[arg(long, value_enum)]
+        to: export::FormatArg,
+        /// Output folder [default: exports/<suite name>-<format>/].
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Runs another renderer on a suite's exported scenes in independent chunks and judges the chunk means like furnace's estimators.
+    #[command(
+        after_help = "Examples:\n  scripts/mitsuba_venv.sh                                  # Mitsuba 3.9.1 into target/mitsuba-venv\n  furnace external suites/mitsuba.json --renderer mitsuba3 --integrator path --integrator ptracer\n  furnace external suites/mitsuba.json --renderer mitsuba3 --variant llvm_ad_rgb   # needs libLLVM >= 16\n  furnace external suites/mitsuba.json --command 'my-renderer {scene} --seed {seed} --spp {spp}' --format pbrt-v4\n\nOne chunk is one render of --spp samples per pixel with a seed of its own; its mean is one sample of the test, and the case's budget counts samples per pixel (⌈N/spp⌉ chunks). Mitsuba adds a pixel's samples in float32, off by at most (spp − 1)·2⁻²⁴ of the sum, so --spp is at most 65536 (default 1024: below 6.1e-5). The report is furnace run's, with the renderer's version; the exported scenes are kept in DIR/scenes/. Exit status as for `run`."
+    )]
+    External {
+        /// The suite file.
+        suite: PathBuf,
+        /// The renderer, driven through its API.
+        #[arg(long, value_enum)]
+        renderer: Option<external::RendererArg>,
+        /// Instead of --renderer: a command run once per chunk, `{scene}`, `{seed}` and `{spp}` replaced, printing one number per measurement.
+        #[arg(long)]
+        command: Option<String>,
+        /// The scene format `{scene}` is in, with --command.
+        #[arg(long, value_enum, default_value_t = export::FormatArg::PbrtV4)]
+        format: export::FormatArg,
+        /// Mitsuba's variant (`scalar_rgb` needs nothing else; `llvm_ad_rgb` needs libLLVM >= 16).
+        #[arg(long, default_value = "scalar_rgb")]
+        variant: String,
+        /// Mitsuba integrators, each a job per case and sensor [default: path].
+        #[arg(long, value_enum)]
+        integrator: Vec<external::IntegratorArg>,
+        /// Samples per pixel of one chunk, in [1, 65536].
+        #[arg(long, default_value_t = 1024)]
+        spp: u32,
+        /// The Python with Mitsuba [default: $FURNACE_PYTHON, else target/mitsuba-venv/bin/python, else python3].
+        #[arg(long)]
+        python: Option<PathBuf>,
+        /// Output folder [default: reports/<suite name>-mitsuba3-<variant>/, or reports/<suite name>-external/].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Seed of every chunk's seed, overriding the suite's.
+        #[arg(long)]
+        seed: Option<u64>,
+        /// As for `run`.
+        #[arg(long, value_enum, default_value_t = Inconclusive::Status)]
+        inconclusive: Inconclusive,
+        /// As for `run`.
+        #[arg(long)]
+        family_alpha: Option<f64>,
+        /// As for `run`.
+        #[arg(long, value_enum, default_value_t = CorrectionArg::Holm)]
+        correction: CorrectionArg,
+    },
     /// Prints the JSON Schema of suite files (as committed in suites/suite.schema.json).
     #[command(after_help = "Example:\n  furnace schema > suites/suite.schema.json")]
     Schema,
@@ -249,6 +309,38 @@ pub fn main() -> ExitCode {
         ),
         Command::CheckSampler(c) => components::check_sampler(c),
         Command::CheckBsdf(c) => components::check_bsdf(c),
+        Command::Export { suite, to, out } => export::export(suite, to, out),
+        Command::External {
+            suite,
+            renderer,
+            command,
+            format,
+            variant,
+            integrator,
+            spp,
+            python,
+            out,
+            seed,
+            inconclusive,
+            family_alpha,
+            correction,
+        } => match run_family(family_alpha, correction) {
+            Ok(family) => external::external(external::ExternalArgs {
+                suite,
+                renderer,
+                command,
+                format,
+                variant,
+                integrators: integrator,
+                spp,
+                python,
+                out,
+                seed,
+                inconclusive,
+                family,
+            }),
+            Err(e) => bad_input(e),
+        },
         Command::Schema => {
             print_out(&crate::suite::schema_text());
             ExitCode::SUCCESS

@@ -87,6 +87,9 @@ pub fn render(report: &Report, plots: &[((String, usize), Vec<String>)]) -> Stri
         report.shards,
         report.seconds
     );
+    if let Some(r) = &report.renderer {
+        let _ = writeln!(out, "Estimates made by {}.\n", md_text(r));
+    }
     let _ = writeln!(
         out,
         "**{} passed, {} failed, {} inconclusive, {} not applicable{}.**\n",

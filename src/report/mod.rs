@@ -39,6 +39,10 @@ pub struct Report {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub description: Option<String>,
     pub suite_file: String,
+    /// The renderer that made the estimates, with its version, when it is not furnace
+    /// (`furnace external`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub renderer: Option<String>,
     pub seed: u64,
     /// Interrupted: `cases` holds what finished; `not_run` what did not start.
     pub partial: bool,
@@ -72,6 +76,7 @@ impl Report {
             suite: suite.suite.name.clone(),
             description: suite.suite.description.clone(),
             suite_file: suite.file.display().to_string(),
+            renderer: None,
             seed: run.seed,
             partial: run.interrupted,
             shards: run.shards,
