@@ -26,9 +26,7 @@ fn tokens(text: &str) -> Vec<Tok> {
     let mut cs = text.chars().peekable();
     while let Some(&c) = cs.peek() {
         match c {
-            '#' => {
-                while cs.next().is_some_and(|c| c != '\n') {}
-            }
+            '#' => while cs.next().is_some_and(|c| c != '\n') {},
             c if c.is_whitespace() => {
                 cs.next();
             }
@@ -76,18 +74,42 @@ fn directives(text: &str) -> Vec<Directive> {
     let mut i = 0;
     while i < toks.len() {
         match &toks[i] {
-            Tok::Ident(name) => out.push(Directive { name: name.clone(), ..Default::default() }),
-            Tok::Num(v) => out.last_mut().expect("a number after a directive").args.push(*v),
+            Tok::Ident(name) => out.push(Directive {
+                name: name.clone(),
+                ..Default::default()
+            }),
+            Tok::Num(v) => out
+                .last_mut()
+                .expect("a number after a directive")
+                .args
+                .push(*v),
             Tok::Str(s) => {
                 let d = out.last_mut().expect("a string after a directive");
                 let typed: Vec<&str> = s.split_whitespace().collect();
                 if d.kind.is_none() && typed.len() == 1 {
                     d.kind = Some(s.clone());
                 } else {
-                    assert_eq!(typed.len(), 2, "parameter {s:?} of {} is not \"type name\"", d.name);
-                    assert_eq!(toks.get(i + 1), Some(&Tok::Open), "parameter {s:?} has no [ values ]");
-                    let end = i + 2 + toks[i + 2..].iter().position(|t| *t == Tok::Close).expect("a closing ]");
-                    d.params.insert(typed[1].into(), (typed[0].into(), toks[i + 2..end].to_vec()));
+                    assert_eq!(
+                        typed.len(),
+                        2,
+                        "parameter {s:?} of {} is not \"type name\"",
+                        d.name
+                    );
+                    assert_eq!(
+                        toks.get(i + 1),
+                        Some(&Tok::Open),
+                        "parameter {s:?} has no [ values ]"
+                    );
+                    let end = i
+                        + 2
+                        + toks[i + 2..]
+                            .iter()
+                            .position(|t| *t == Tok::Close)
+                            .expect("a closing ]");
+                    d.params.insert(
+                        typed[1].into(),
+                        (typed[0].into(), toks[i + 2..end].to_vec()),
+                    );
                     i = end;
                 }
             }
@@ -101,32 +123,116 @@ fn directives(text: &str) -> Vec<Directive> {
 /// pbrt-v4's directives with their positional argument counts (fileformat-v4,
 /// "Transformations" and "Scene-wide rendering options").
 const DIRECTIVES: &[(&str, usize)] = &[
-    ("Scale", 3), ("LookAt", 9), ("Translate", 3), ("Rotate", 4), ("Camera", 0), ("Sampler", 0),
-    ("Integrator", 0), ("Film", 0), ("PixelFilter", 0), ("WorldBegin", 0), ("AttributeBegin", 0),
-    ("AttributeEnd", 0), ("ReverseOrientation", 0), ("Material", 0), ("AreaLightSource", 0),
-    ("LightSource", 0), ("Shape", 0),
+    ("Scale", 3),
+    ("LookAt", 9),
+    ("Translate", 3),
+    ("Rotate", 4),
+    ("Camera", 0),
+    ("Sampler", 0),
+    ("Integrator", 0),
+    ("Film", 0),
+    ("PixelFilter", 0),
+    ("WorldBegin", 0),
+    ("AttributeBegin", 0),
+    ("AttributeEnd", 0),
+    ("ReverseOrientation", 0),
+    ("Material", 0),
+    ("AreaLightSource", 0),
+    ("LightSource", 0),
+    ("Shape", 0),
 ];
 
 /// For each typed directive, the types pbrt-v4 defines that the export may write, with the
 /// parameters (name, type) each takes (a subset of the documented ones).
 fn definitions() -> BTreeMap<(&'static str, &'static str), Vec<(&'static str, &'static str)>> {
     BTreeMap::from([
-        (("Camera", "perspective"), vec![("fov", "float"), ("lensradius", "float"), ("focaldistance", "float"), ("frameaspectratio", "float"), ("screenwindow", "float")]),
-        (("Sampler", "independent"), vec![("pixelsamples", "integer"), ("seed", "integer")]),
-        (("Integrator", "path"), vec![("maxdepth", "integer"), ("regularize", "bool"), ("lightsampler", "string")]),
-        (("Film", "rgb"), vec![("xresolution", "integer"), ("yresolution", "integer"), ("filename", "string"), ("iso", "float"), ("exposuretime", "float")]),
-        (("PixelFilter", "box"), vec![("xradius", "float"), ("yradius", "float")]),
+        (
+            ("Camera", "perspective"),
+            vec![
+                ("fov", "float"),
+                ("lensradius", "float"),
+                ("focaldistance", "float"),
+                ("frameaspectratio", "float"),
+                ("screenwindow", "float"),
+            ],
+        ),
+        (
+            ("Sampler", "independent"),
+            vec![("pixelsamples", "integer"), ("seed", "integer")],
+        ),
+        (
+            ("Integrator", "path"),
+            vec![
+                ("maxdepth", "integer"),
+                ("regularize", "bool"),
+                ("lightsampler", "string"),
+            ],
+        ),
+        (
+            ("Film", "rgb"),
+            vec![
+                ("xresolution", "integer"),
+                ("yresolution", "integer"),
+                ("filename", "string"),
+                ("iso", "float"),
+                ("exposuretime", "float"),
+            ],
+        ),
+        (
+            ("PixelFilter", "box"),
+            vec![("xradius", "float"), ("yradius", "float")],
+        ),
         (("Material", "diffuse"), vec![("reflectance", "rgb")]),
-        (("AreaLightSource", "diffuse"), vec![("L", "rgb"), ("scale", "float"), ("twosided", "bool")]),
-        (("LightSource", "point"), vec![("I", "rgb"), ("from", "point3"), ("scale", "float"), ("power", "float")]),
-        (("Shape", "sphere"), vec![("radius", "float"), ("zmin", "float"), ("zmax", "float"), ("phimax", "float")]),
-        (("Shape", "disk"), vec![("radius", "float"), ("height", "float"), ("innerradius", "float"), ("phimax", "float")]),
-        (("Shape", "trianglemesh"), vec![("P", "point3"), ("indices", "integer"), ("N", "normal"), ("uv", "point2")]),
+        (
+            ("AreaLightSource", "diffuse"),
+            vec![("L", "rgb"), ("scale", "float"), ("twosided", "bool")],
+        ),
+        (
+            ("LightSource", "point"),
+            vec![
+                ("I", "rgb"),
+                ("from", "point3"),
+                ("scale", "float"),
+                ("power", "float"),
+            ],
+        ),
+        (
+            ("Shape", "sphere"),
+            vec![
+                ("radius", "float"),
+                ("zmin", "float"),
+                ("zmax", "float"),
+                ("phimax", "float"),
+            ],
+        ),
+        (
+            ("Shape", "disk"),
+            vec![
+                ("radius", "float"),
+                ("height", "float"),
+                ("innerradius", "float"),
+                ("phimax", "float"),
+            ],
+        ),
+        (
+            ("Shape", "trianglemesh"),
+            vec![
+                ("P", "point3"),
+                ("indices", "integer"),
+                ("N", "normal"),
+                ("uv", "point2"),
+            ],
+        ),
     ])
 }
 
 fn nums(t: &[Tok]) -> Vec<f64> {
-    t.iter().map(|t| match t { Tok::Num(v) => *v, t => panic!("{t:?} is not a number") }).collect()
+    t.iter()
+        .map(|t| match t {
+            Tok::Num(v) => *v,
+            t => panic!("{t:?} is not a number"),
+        })
+        .collect()
 }
 
 fn close(a: DVec3, b: DVec3) -> bool {
@@ -153,12 +259,25 @@ fn check_suite(path: &Path) -> usize {
         let mut shapes = Vec::new();
         let mut attrs: Vec<Directive> = Vec::new();
         for d in ds {
-            let &(_, nargs) = DIRECTIVES.iter().find(|(n, _)| *n == d.name).unwrap_or_else(|| panic!("{}: {} is not a pbrt-v4 directive", entry.files[0], d.name));
+            let &(_, nargs) = DIRECTIVES
+                .iter()
+                .find(|(n, _)| *n == d.name)
+                .unwrap_or_else(|| {
+                    panic!("{}: {} is not a pbrt-v4 directive", entry.files[0], d.name)
+                });
             assert_eq!(d.args.len(), nargs, "{} takes {nargs} numbers", d.name);
             if let Some(kind) = &d.kind {
-                let allowed = defs.get(&(d.name.as_str(), kind.as_str())).unwrap_or_else(|| panic!("{} {kind:?} is not one the export may write", d.name));
+                let allowed = defs
+                    .get(&(d.name.as_str(), kind.as_str()))
+                    .unwrap_or_else(|| {
+                        panic!("{} {kind:?} is not one the export may write", d.name)
+                    });
                 for (name, (ty, _)) in &d.params {
-                    assert!(allowed.iter().any(|(n, t)| n == name && t == ty), "{} {kind:?}: \"{ty} {name}\" is not a parameter of pbrt-v4's", d.name);
+                    assert!(
+                        allowed.iter().any(|(n, t)| n == name && t == ty),
+                        "{} {kind:?}: \"{ty} {name}\" is not a parameter of pbrt-v4's",
+                        d.name
+                    );
                 }
             }
             match d.name.as_str() {
@@ -183,31 +302,80 @@ fn check_suite(path: &Path) -> usize {
         // The shapes, in order, are the scene's primitives.
         assert_eq!(shapes.len(), lowered.primitives.len(), "{}", entry.files[0]);
         for ((attrs, shape), p) in shapes.iter().zip(&lowered.primitives) {
-            let translate = attrs.iter().find(|a| a.name == "Translate").map_or(DVec3::ZERO, |t| DVec3::new(t.args[0], t.args[1], t.args[2]));
+            let translate = attrs
+                .iter()
+                .find(|a| a.name == "Translate")
+                .map_or(DVec3::ZERO, |t| DVec3::new(t.args[0], t.args[1], t.args[2]));
             let reversed = attrs.iter().any(|a| a.name == "ReverseOrientation");
-            let emits = attrs.iter().find(|a| a.name == "AreaLightSource").map(|a| nums(&a.params["L"].1));
+            let emits = attrs
+                .iter()
+                .find(|a| a.name == "AreaLightSource")
+                .map(|a| nums(&a.params["L"].1));
             assert_eq!(emits, p.emission.filter(|&e| e > 0.0).map(|e| vec![e; 3]));
             match (&p.shape, shape.kind.as_deref().unwrap()) {
-                (&ShapeSpec::Sphere { center, radius, inward }, "sphere") => {
+                (
+                    &ShapeSpec::Sphere {
+                        center,
+                        radius,
+                        inward,
+                    },
+                    "sphere",
+                ) => {
                     assert!(close(translate, center.into()));
                     assert_eq!(nums(&shape.params["radius"].1), vec![radius]);
-                    assert_eq!(reversed, inward, "ReverseOrientation turns a sphere inside out");
+                    assert_eq!(
+                        reversed, inward,
+                        "ReverseOrientation turns a sphere inside out"
+                    );
                 }
-                (&ShapeSpec::Disk { center, normal, radius }, "disk") => {
+                (
+                    &ShapeSpec::Disk {
+                        center,
+                        normal,
+                        radius,
+                    },
+                    "disk",
+                ) => {
                     assert!(close(translate, center.into()));
                     assert_eq!(nums(&shape.params["radius"].1), vec![radius]);
-                    let n = attrs.iter().find(|a| a.name == "Rotate").map_or(DVec3::Z, |r| rotate(DVec3::Z, r.args[0], DVec3::new(r.args[1], r.args[2], r.args[3])));
-                    assert!(close(n, DVec3::from(normal).normalize()), "the disk faces {n}, not {normal:?}");
+                    let n = attrs
+                        .iter()
+                        .find(|a| a.name == "Rotate")
+                        .map_or(DVec3::Z, |r| {
+                            rotate(
+                                DVec3::Z,
+                                r.args[0],
+                                DVec3::new(r.args[1], r.args[2], r.args[3]),
+                            )
+                        });
+                    assert!(
+                        close(n, DVec3::from(normal).normalize()),
+                        "the disk faces {n}, not {normal:?}"
+                    );
                 }
                 (&ShapeSpec::Parallelogram { corner, e1, e2 }, "trianglemesh") => {
-                    let pts: Vec<DVec3> = nums(&shape.params["P"].1).chunks(3).map(|c| DVec3::new(c[0], c[1], c[2])).collect();
+                    let pts: Vec<DVec3> = nums(&shape.params["P"].1)
+                        .chunks(3)
+                        .map(|c| DVec3::new(c[0], c[1], c[2]))
+                        .collect();
                     let idx = nums(&shape.params["indices"].1);
                     let (c, e1, e2) = (DVec3::from(corner), DVec3::from(e1), DVec3::from(e2));
-                    assert!(close(pts[0], c) && close(pts[1], c + e1) && close(pts[2], c + e1 + e2) && close(pts[3], c + e2));
+                    assert!(
+                        close(pts[0], c)
+                            && close(pts[1], c + e1)
+                            && close(pts[2], c + e1 + e2)
+                            && close(pts[3], c + e2)
+                    );
                     for t in idx.chunks(3) {
                         let [a, b, d] = [t[0], t[1], t[2]].map(|i| pts[i as usize]);
                         // pbrt's triangle normal (p1 − p0) × (p2 − p0) is the primitive's.
-                        assert!((b - a).cross(d - a).normalize().dot(e1.cross(e2).normalize()) > 1.0 - 1e-12);
+                        assert!(
+                            (b - a)
+                                .cross(d - a)
+                                .normalize()
+                                .dot(e1.cross(e2).normalize())
+                                > 1.0 - 1e-12
+                        );
                     }
                 }
                 (&ShapeSpec::Triangle { vertices }, "trianglemesh") => {
@@ -218,7 +386,10 @@ fn check_suite(path: &Path) -> usize {
                 (s, k) => panic!("primitive {s:?} written as {k:?}"),
             }
         }
-        let lights = tokens(&text).iter().filter(|t| **t == Tok::Ident("LightSource".into())).count();
+        let lights = tokens(&text)
+            .iter()
+            .filter(|t| **t == Tok::Ident("LightSource".into()))
+            .count();
         assert_eq!(lights, lowered.lights.len());
     }
     export.manifest.exported.len()
@@ -226,7 +397,11 @@ fn check_suite(path: &Path) -> usize {
 
 #[test]
 fn the_shipped_mitsuba_suites_read_back_as_pbrt_v4() {
-    assert_eq!(check_suite(Path::new("suites/mitsuba.json")), 2, "the two cameras");
+    assert_eq!(
+        check_suite(Path::new("suites/mitsuba.json")),
+        2,
+        "the two cameras"
+    );
     assert_eq!(check_suite(Path::new("suites/mitsuba-camera.json")), 1);
 }
 
@@ -253,5 +428,9 @@ fn spheres_disks_boxes_points_and_triangles_read_back_as_pbrt_v4() {
     let suite = ResolvedSuite::load(&path).unwrap();
     let m = export_suite(&suite, Format::PbrtV4).manifest;
     assert_eq!(m.not_exported.len(), 1);
-    assert!(m.not_exported[0].reason.contains("beam"), "{:?}", m.not_exported);
+    assert!(
+        m.not_exported[0].reason.contains("beam"),
+        "{:?}",
+        m.not_exported
+    );
 }

@@ -72,28 +72,59 @@ fn external(suite: &str, out: &Path, args: &[&str]) -> (Value, i32) {
         .expect("furnace runs");
     let text = std::fs::read_to_string(out.join("report.json")).expect("a report is written");
     assert!(out.join("report.md").exists());
-    (serde_json::from_str(&text).unwrap(), status.code().unwrap_or(-1))
+    (
+        serde_json::from_str(&text).unwrap(),
+        status.code().unwrap_or(-1),
+    )
 }
 
 /// Prints the closing table and compares it with `expected`.
 fn check(report: &Value, expected: &[(&str, usize, &str, &str, &str)]) {
     let renderer = report["renderer"].as_str().unwrap_or_default();
-    assert!(renderer.starts_with("Mitsuba 3.9.1"), "the report names the renderer: {renderer:?}");
+    assert!(
+        renderer.starts_with("Mitsuba 3.9.1"),
+        "the report names the renderer: {renderer:?}"
+    );
     let cases = report["cases"].as_array().unwrap();
     println!("{renderer}\n| case | sensor | integrator | estimate | expected | z | verdict |\n|---|---|---|---|---|---|---|");
     let mut wrong = Vec::new();
     for c in cases {
-        let integrator = c["estimator"].as_str().unwrap().rsplit(' ').next().unwrap().to_string();
-        let (case, k, verdict) = (c["case"].as_str().unwrap(), c["sensor_index"].as_u64().unwrap() as usize, c["verdict"].as_str().unwrap());
+        let integrator = c["estimator"]
+            .as_str()
+            .unwrap()
+            .rsplit(' ')
+            .next()
+            .unwrap()
+            .to_string();
+        let (case, k, verdict) = (
+            c["case"].as_str().unwrap(),
+            c["sensor_index"].as_u64().unwrap() as usize,
+            c["verdict"].as_str().unwrap(),
+        );
         let z = match (c["estimate"].as_f64(), c["std_error"].as_f64()) {
-            (Some(e), Some(s)) if s > 0.0 => format!("{:+.1}", (e - c["expected"].as_f64().unwrap()) / s),
+            (Some(e), Some(s)) if s > 0.0 => {
+                format!("{:+.1}", (e - c["expected"].as_f64().unwrap()) / s)
+            }
             _ => "—".into(),
         };
-        println!("| {case} | {}[{k}] | {integrator} | {} | {} | {z} | {verdict} |", c["sensor"].as_str().unwrap(), c["estimate"], c["expected"]);
-        match expected.iter().find(|e| e.0 == case && e.1 == k && e.2 == integrator) {
+        println!(
+            "| {case} | {}[{k}] | {integrator} | {} | {} | {z} | {verdict} |",
+            c["sensor"].as_str().unwrap(),
+            c["estimate"],
+            c["expected"]
+        );
+        match expected
+            .iter()
+            .find(|e| e.0 == case && e.1 == k && e.2 == integrator)
+        {
             Some(e) if e.3 == verdict => {}
-            Some(e) => wrong.push(format!("{case} / sensor {k} / {integrator}: {verdict}, recorded {} ({}); reason: {}", e.3, e.4, c["reason"])),
-            None => wrong.push(format!("{case} / sensor {k} / {integrator}: no recorded verdict")),
+            Some(e) => wrong.push(format!(
+                "{case} / sensor {k} / {integrator}: {verdict}, recorded {} ({}); reason: {}",
+                e.3, e.4, c["reason"]
+            )),
+            None => wrong.push(format!(
+                "{case} / sensor {k} / {integrator}: no recorded verdict"
+            )),
         }
     }
     assert_eq!(cases.len(), expected.len(), "one job per recorded verdict");
@@ -103,7 +134,11 @@ fn check(report: &Value, expected: &[(&str, usize, &str, &str, &str)]) {
 #[test]
 fn mitsuba_scalar_rgb_path_and_ptracer_on_the_exported_scenes() {
     let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("mitsuba-scalar");
-    let (report, status) = external("suites/mitsuba.json", &out, &["--integrator", "path", "--integrator", "ptracer"]);
+    let (report, status) = external(
+        "suites/mitsuba.json",
+        &out,
+        &["--integrator", "path", "--integrator", "ptracer"],
+    );
     check(&report, SCALAR_VERDICTS);
     assert_eq!(status, 1, "a failed job exits 1");
 }
@@ -111,7 +146,11 @@ fn mitsuba_scalar_rgb_path_and_ptracer_on_the_exported_scenes() {
 #[test]
 fn mitsuba_images_are_not_flipped() {
     let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("mitsuba-camera");
-    let (report, status) = external("suites/mitsuba-camera.json", &out, &["--integrator", "path"]);
+    let (report, status) = external(
+        "suites/mitsuba-camera.json",
+        &out,
+        &["--integrator", "path"],
+    );
     check(&report, CAMERA_VERDICTS);
     assert_eq!(status, 0);
 }
@@ -122,7 +161,18 @@ fn mitsuba_images_are_not_flipped() {
 #[ignore = "needs libLLVM >= 16 for Mitsuba's llvm_ad_rgb (apt-get install libllvm19)"]
 fn mitsuba_llvm_ad_rgb_path_and_ptracer_on_the_exported_scenes() {
     let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("mitsuba-llvm");
-    let (report, _) = external("suites/mitsuba.json", &out, &["--variant", "llvm_ad_rgb", "--integrator", "path", "--integrator", "ptracer"]);
+    let (report, _) = external(
+        "suites/mitsuba.json",
+        &out,
+        &[
+            "--variant",
+            "llvm_ad_rgb",
+            "--integrator",
+            "path",
+            "--integrator",
+            "ptracer",
+        ],
+    );
     check(&report, SCALAR_VERDICTS);
 }
 
@@ -134,17 +184,25 @@ fn the_xml_file_and_the_dictionary_render_alike() {
     std::fs::create_dir_all(&dir).unwrap();
     let mut mi = MitsubaRenderer::start(&python(), &dir, "scalar_rgb").unwrap();
     for suite in ["suites/mitsuba.json", "suites/mitsuba-camera.json"] {
-        let export = export_suite(&ResolvedSuite::load(Path::new(suite)).unwrap(), Format::Mitsuba3);
+        let export = export_suite(
+            &ResolvedSuite::load(Path::new(suite)).unwrap(),
+            Format::Mitsuba3,
+        );
         for (name, bytes) in &export.files {
             std::fs::write(dir.join(name), bytes).unwrap();
         }
         for e in &export.manifest.exported {
             let path = serde_json::json!({"type": "path", "max_depth": -1, "rr_depth": 5});
-            mi.load(&dir.join(&e.files[1]), &path, e.measurements).unwrap();
+            mi.load(&dir.join(&e.files[1]), &path, e.measurements)
+                .unwrap();
             let dict = mi.render(64, &[77]).unwrap().values.remove(0);
             let xml = mi.render_xml(&dir.join(&e.files[0]), 64, 77).unwrap();
             for (a, b) in dict.iter().zip(&xml) {
-                assert!((a - b).abs() <= 1e-6 * a.abs().max(1e-3), "{}: the dictionary renders {dict:?}, the XML {xml:?}", e.files[0]);
+                assert!(
+                    (a - b).abs() <= 1e-6 * a.abs().max(1e-3),
+                    "{}: the dictionary renders {dict:?}, the XML {xml:?}",
+                    e.files[0]
+                );
             }
             assert!(dict.iter().all(|v| *v > 0.0), "{}: {dict:?}", e.files[0]);
         }

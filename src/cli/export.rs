@@ -32,7 +32,9 @@ pub fn export(suite: PathBuf, to: FormatArg, out: Option<PathBuf>) -> ExitCode {
         Err(e) => return bad_input(e),
     };
     let format = to.format();
-    let dir = out.unwrap_or_else(|| PathBuf::from("exports").join(format!("{}-{}", suite.suite.name, format.name())));
+    let dir = out.unwrap_or_else(|| {
+        PathBuf::from("exports").join(format!("{}-{}", suite.suite.name, format.name()))
+    });
     let export = export_suite(&suite, format);
     if let Err(e) = std::fs::create_dir_all(&dir) {
         return bad_input(format!("cannot create {}: {e}", dir.display()));
@@ -45,16 +47,36 @@ pub fn export(suite: PathBuf, to: FormatArg, out: Option<PathBuf>) -> ExitCode {
     let m = &export.manifest;
     let mut text = String::new();
     for e in &m.exported {
-        let _ = writeln!(text, "{} · sensor {} ({}): {} — expected {:?}", e.case, e.sensor_index, e.sensor, e.files.join(", "), e.expected);
+        let _ = writeln!(
+            text,
+            "{} · sensor {} ({}): {} — expected {:?}",
+            e.case,
+            e.sensor_index,
+            e.sensor,
+            e.files.join(", "),
+            e.expected
+        );
     }
     for s in &m.not_exported {
-        let which = s.sensor_index.map_or("every sensor".to_string(), |k| format!("sensor {k}"));
+        let which = s
+            .sensor_index
+            .map_or("every sensor".to_string(), |k| format!("sensor {k}"));
         let _ = writeln!(text, "{} · {which}: not exported: {}", s.case, s.reason);
     }
-    let _ = writeln!(text, "{} exported, {} not: {}", m.exported.len(), m.not_exported.len(), dir.join("manifest.json").display());
+    let _ = writeln!(
+        text,
+        "{} exported, {} not: {}",
+        m.exported.len(),
+        m.not_exported.len(),
+        dir.join("manifest.json").display()
+    );
     print_out(&text);
     if m.exported.is_empty() {
-        return bad_input(format!("nothing in {} can be exported to {}", suite.file.display(), format.name()));
+        return bad_input(format!(
+            "nothing in {} can be exported to {}",
+            suite.file.display(),
+            format.name()
+        ));
     }
     ExitCode::SUCCESS
 }

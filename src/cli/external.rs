@@ -5,7 +5,9 @@ use super::export::FormatArg;
 use super::progress::Bar;
 use super::run::stop_flag;
 use super::{bad_input, claim, finish, Inconclusive};
-use crate::export::{run_external, CommandRenderer, ExternalOptions, Format, Integrator, MitsubaRenderer, Renderer};
+use crate::export::{
+    run_external, CommandRenderer, ExternalOptions, Format, Integrator, MitsubaRenderer, Renderer,
+};
 use crate::report::Report;
 use crate::suite::ResolvedSuite;
 use std::path::PathBuf;
@@ -53,7 +55,10 @@ pub fn default_python() -> PathBuf {
     }
     let venv = PathBuf::from("target/mitsuba-venv/bin/python");
     let built = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(&venv);
-    [venv, built].into_iter().find(|p| p.exists()).unwrap_or_else(|| "python3".into())
+    [venv, built]
+        .into_iter()
+        .find(|p| p.exists())
+        .unwrap_or_else(|| "python3".into())
 }
 
 pub fn external(args: ExternalArgs) -> ExitCode {
@@ -63,7 +68,11 @@ pub fn external(args: ExternalArgs) -> ExitCode {
     };
     let (label, format, integrators) = match (&args.renderer, &args.command) {
         (Some(_), Some(_)) => return bad_input("give --renderer or --command, not both"),
-        (None, None) => return bad_input("give --renderer mitsuba3, or --command 'TEMPLATE {scene} {seed} {spp}'"),
+        (None, None) => {
+            return bad_input(
+                "give --renderer mitsuba3, or --command 'TEMPLATE {scene} {seed} {spp}'",
+            )
+        }
         (Some(RendererArg::Mitsuba3), None) => {
             let mut integrators: Vec<Integrator> = args
                 .integrators
@@ -77,9 +86,17 @@ pub fn external(args: ExternalArgs) -> ExitCode {
             if integrators.is_empty() {
                 integrators.push(Integrator::Path);
             }
-            (format!("mitsuba3 {}", args.variant), Format::Mitsuba3, integrators)
+            (
+                format!("mitsuba3 {}", args.variant),
+                Format::Mitsuba3,
+                integrators,
+            )
         }
-        (None, Some(_)) => ("external".to_string(), args.format.format(), vec![Integrator::Own]),
+        (None, Some(_)) => (
+            "external".to_string(),
+            args.format.format(),
+            vec![Integrator::Own],
+        ),
     };
     let dir = args.out.clone().unwrap_or_else(|| {
         PathBuf::from("reports").join(match args.renderer {
@@ -114,6 +131,7 @@ pub fn external(args: ExternalArgs) -> ExitCode {
         integrators,
         label,
         format,
+        dictionary: args.command.is_none(),
         work_dir: &work,
         stop: &stop,
         family: args.family,
@@ -121,7 +139,10 @@ pub fn external(args: ExternalArgs) -> ExitCode {
     let total: u64 = suite
         .cases
         .iter()
-        .map(|c| (c.spec.budget.cap().div_ceil(args.spp.max(1) as u64)) * (c.sensors.len() * options.integrators.len()) as u64)
+        .map(|c| {
+            (c.spec.budget.cap().div_ceil(args.spp.max(1) as u64))
+                * (c.sensors.len() * options.integrators.len()) as u64
+        })
         .sum();
     let bar = Bar::new(total);
     let run = run_external(&suite, renderer.as_mut(), &options, &bar);

@@ -53,8 +53,12 @@ impl Integrator {
     /// Mitsuba's description of it (Mitsuba 3.9 chooses the passes of a render itself).
     pub fn mitsuba(self) -> serde_json::Value {
         match self {
-            Integrator::Path | Integrator::Own => serde_json::json!({"type": "path", "max_depth": -1, "rr_depth": 5}),
-            Integrator::Ptracer => serde_json::json!({"type": "ptracer", "max_depth": -1, "rr_depth": 5}),
+            Integrator::Path | Integrator::Own => {
+                serde_json::json!({"type": "path", "max_depth": -1, "rr_depth": 5})
+            }
+            Integrator::Ptracer => {
+                serde_json::json!({"type": "ptracer", "max_depth": -1, "rr_depth": 5})
+            }
             Integrator::Direct => serde_json::json!({"type": "direct"}),
         }
     }
@@ -95,7 +99,10 @@ pub enum ExternalError {
     #[error("case {case:?}: {chunks} chunks of {spp} samples per pixel are more than {MAX_CHUNKS}; raise --spp or lower the budget")]
     TooManyChunks { case: String, chunks: u64, spp: u32 },
     #[error("cannot write the exported scenes into {dir}: {source}")]
-    Write { dir: PathBuf, source: std::io::Error },
+    Write {
+        dir: PathBuf,
+        source: std::io::Error,
+    },
 }
 
 /// How to run the renderer over a suite.
@@ -108,6 +115,9 @@ pub struct ExternalOptions<'a> {
     pub label: String,
     /// The format of the scene files the renderer reads.
     pub format: Format,
+    /// Mitsuba 3's Python dictionary rather than its XML file (the driver loads the
+    /// dictionary, whose integrator it sets).
+    pub dictionary: bool,
     /// Where the exported scenes are written.
     pub work_dir: &'a Path,
     pub stop: &'a AtomicBool,
@@ -129,7 +139,13 @@ impl Estimator for RendererEstimator {
     fn applies(&self, _scene: &Scene, _sensor: &dyn Sensor) -> Applicability {
         self.applicability.clone()
     }
-    fn sample(&self, _scene: &Scene, sensor: &dyn Sensor, _rng: &mut crate::Generator, out: &mut Splats) {
+    fn sample(
+        &self,
+        _scene: &Scene,
+        sensor: &dyn Sensor,
+        _rng: &mut crate::Generator,
+        out: &mut Splats,
+    ) {
         for j in 0..sensor.measurements() {
             out.add(j, f64::NAN);
         }
@@ -160,7 +176,9 @@ impl Source for RendererSource<'_> {
         to: u64,
         fold: &mut dyn FnMut(u32, BatchRecord) -> Result<(), StudyError>,
     ) -> Result<bool, StudyError> {
-        let items: Vec<(u32, u64)> = (from..to).flat_map(|b| (0..plan.replicas).map(move |r| (r, b))).collect();
+        let items: Vec<(u32, u64)> = (from..to)
+            .flat_map(|b| (0..plan.replicas).map(move |r| (r, b)))
+            .collect();
         for group in items.chunks(GROUP) {
             if (self.stop)() {
                 return Ok(false);
@@ -169,7 +187,8 @@ impl Source for RendererSource<'_> {
                 .iter()
                 .map(|&(r, b)| {
                     let index = r as u64 * self.batches + b;
-                    self.base.wrapping_add((index as u32).wrapping_mul(SEED_STEP))
+                    self.base
+                        .wrapping_add((index as u32).wrapping_mul(SEED_STEP))
                 })
                 .collect();
             let chunks = match self.renderer.render(self.spp, &seeds) {
@@ -187,8 +206,20 @@ impl Source for RendererSource<'_> {
                     splats.add(j, v);
                 }
                 splats.end();
-                let tally = BatchTally { values: splats.finish(), misplaced: 0, seconds, tails: splats.finish_tails() };
-                fold(r, Batch { index: b, samples: 1, tally })?;
+                let tally = BatchTally {
+                    values: splats.finish(),
+                    misplaced: 0,
+                    seconds,
+                    tails: splats.finish_tails(),
+                };
+                fold(
+                    r,
+                    Batch {
+                        index: b,
+                        samples: 1,
+                        tally,
+                    },
+                )?;
                 self.observer.sampled(1);
             }
         }
@@ -206,31 +237,75 @@ fn chunk_budget(case: &ResolvedCase, spp: u32) -> Result<Budget, ExternalError> 
     let min = 2 * case.spec.replicas.max(1) as u64;
     let b = match case.spec.budget {
         Budget::Samples(n) => Budget::Samples(chunks(n, spp).max(min)),
-        Budget::TargetRse { relative_std_error, max_samples } => Budget::TargetRse { relative_std_error, max_samples: chunks(max_samples, spp).max(min) },
-        Budget::WallTime { seconds, max_samples } => Budget::WallTime { seconds, max_samples: chunks(max_samples, spp).max(min) },
-        Budget::Bias { .. } => return Err(ExternalError::BiasBudget { case: case.spec.name.clone() }),
+        Budget::TargetRse {
+            relative_std_error,
+            max_samples,
+        } => Budget::TargetRse {
+            relative_std_error,
+            max_samples: chunks(max_samples, spp).max(min),
+        },
+        Budget::WallTime {
+            seconds,
+            max_samples,
+        } => Budget::WallTime {
+            seconds,
+            max_samples: chunks(max_samples, spp).max(min),
+        },
+        Budget::Bias { .. } => {
+            return Err(ExternalError::BiasBudget {
+                case: case.spec.name.clone(),
+            })
+        }
     };
     if b.cap() > MAX_CHUNKS {
-        return Err(ExternalError::TooManyChunks { case: case.spec.name.clone(), chunks: b.cap(), spp });
+        return Err(ExternalError::TooManyChunks {
+            case: case.spec.name.clone(),
+            chunks: b.cap(),
+            spp,
+        });
     }
     Ok(b)
 }
 
 /// What `integrator` is judged against on sensor `k` of `case`, and its source; `Err`
 /// with the reason when it cannot be.
-fn expected(case: &ResolvedCase, k: usize, integrator: Integrator) -> Result<(Vec<f64>, String), String> {
+fn expected(
+    case: &ResolvedCase,
+    k: usize,
+    integrator: Integrator,
+) -> Result<(Vec<f64>, String), String> {
     let s = &case.sensors[k];
     let Some(bounces) = integrator.max_bounce() else {
         return Ok((s.expected.clone(), s.source.clone()));
     };
     if !matches!(case.spec.expected, Expected::ClosedForm) {
-        return Err(format!("{} stops after {bounces} bounce, and the case gives the values of the full transport", integrator.name()));
+        return Err(format!(
+            "{} stops after {bounces} bounce, and the case gives the values of the full transport",
+            integrator.name()
+        ));
     }
-    let built = case.spec.scene.recipe().build().map_err(|e| e.to_string())?;
+    let built = case
+        .spec
+        .scene
+        .recipe()
+        .build()
+        .map_err(|e| e.to_string())?;
     let analytic = built.analytic.ok_or("the scene has no closed form")?;
-    let truncated = Truncated { scene: analytic.as_ref(), max_bounce: bounces };
-    let values = s.sensor.closed_form(&truncated).map_err(|e| e.to_string())?;
-    Ok((values, format!("closed form truncated after {bounces} bounce (Σₖ₌₀^{bounces} Tᵏ Le): {}", case.spec.scene.recipe().closed_form())))
+    let truncated = Truncated {
+        scene: analytic.as_ref(),
+        max_bounce: bounces,
+    };
+    let values = s
+        .sensor
+        .closed_form(&truncated)
+        .map_err(|e| e.to_string())?;
+    Ok((
+        values,
+        format!(
+            "closed form truncated after {bounces} bounce (Σₖ₌₀^{bounces} Tᵏ Le): {}",
+            case.spec.scene.recipe().closed_form()
+        ),
+    ))
 }
 
 /// Runs the renderer over every case × sensor × integrator of `suite`. The exported
@@ -244,9 +319,16 @@ pub fn run_external(
     if !(1..=MAX_SPP_PER_PIXEL).contains(&options.spp) {
         return Err(ExternalError::Spp(options.spp));
     }
-    let budgets = suite.cases.iter().map(|c| chunk_budget(c, options.spp)).collect::<Result<Vec<_>, _>>()?;
+    let budgets = suite
+        .cases
+        .iter()
+        .map(|c| chunk_budget(c, options.spp))
+        .collect::<Result<Vec<_>, _>>()?;
     let export = export_suite(suite, options.format);
-    let write_err = |source| ExternalError::Write { dir: options.work_dir.to_owned(), source };
+    let write_err = |source| ExternalError::Write {
+        dir: options.work_dir.to_owned(),
+        source,
+    };
     std::fs::create_dir_all(options.work_dir).map_err(write_err)?;
     for (name, bytes) in &export.files {
         std::fs::write(options.work_dir.join(name), bytes).map_err(write_err)?;
@@ -256,8 +338,16 @@ pub fn run_external(
     let stop = || options.stop.load(Ordering::Relaxed);
     for case in &suite.cases {
         for (k, sensor) in case.sensors.iter().enumerate() {
-            let entry: Option<&Entry> = export.manifest.exported.iter().find(|e| e.case_index == case.index && e.sensor_index == k);
-            let skipped = export.manifest.not_exported.iter().find(|s| s.case == case.spec.name && s.sensor_index.is_none_or(|i| i == k));
+            let entry: Option<&Entry> = export
+                .manifest
+                .exported
+                .iter()
+                .find(|e| e.case_index == case.index && e.sensor_index == k);
+            let skipped = export
+                .manifest
+                .not_exported
+                .iter()
+                .find(|s| s.case == case.spec.name && s.sensor_index.is_none_or(|i| i == k));
             for (i, &integrator) in options.integrators.iter().enumerate() {
                 let name = format!("{} {}", options.label, integrator.name());
                 let job_name = format!("{} / {}[{k}] / {name}", case.spec.name, sensor.kind);
@@ -267,10 +357,20 @@ pub fn run_external(
                     continue;
                 }
                 let (values, source, reason) = match (entry, expected(case, k, integrator)) {
-                    (None, _) => (sensor.expected.clone(), sensor.source.clone(), Some(format!("not exported to {}: {}", options.format.name(), skipped.map_or("?", |s| s.reason.as_str())))),
+                    (None, _) => (
+                        sensor.expected.clone(),
+                        sensor.source.clone(),
+                        Some(format!(
+                            "not exported to {}: {}",
+                            options.format.name(),
+                            skipped.map_or("?", |s| s.reason.as_str())
+                        )),
+                    ),
                     (Some(_), Err(r)) => (sensor.expected.clone(), sensor.source.clone(), Some(r)),
                     (Some(e), Ok((v, s))) => {
-                        let r = match integrator.applies(e.meter.as_ref().expect("an exported entry has its meter")) {
+                        let r = match integrator
+                            .applies(e.meter.as_ref().expect("an exported entry has its meter"))
+                        {
                             Applicability::NotApplicable { reason } => Some(reason),
                             Applicability::Applies => None,
                         };
@@ -279,7 +379,9 @@ pub fn run_external(
                 };
                 let estimator = RendererEstimator {
                     name: format!("{name} ({} spp per chunk)", options.spp),
-                    applicability: reason.clone().map_or(Applicability::Applies, Applicability::not),
+                    applicability: reason
+                        .clone()
+                        .map_or(Applicability::Applies, Applicability::not),
                 };
                 let labels = JobLabels {
                     case: case.spec.name.clone(),
@@ -300,7 +402,10 @@ pub fn run_external(
                     alpha: case.spec.alpha,
                     replicas: case.spec.replicas,
                     batch_size: Some(1),
-                    seed: seed::job(options.seed, [case.index as u64, k as u64, (1 << 32) + i as u64]),
+                    seed: seed::job(
+                        options.seed,
+                        [case.index as u64, k as u64, (1 << 32) + i as u64],
+                    ),
                 };
                 if let Some(reason) = reason {
                     let o = CaseOutcome::not_applicable(&labels, &job, reason);
@@ -309,8 +414,8 @@ pub fn run_external(
                     continue;
                 }
                 let entry = entry.expect("applicable jobs are exported");
-                let file = options.work_dir.join(match options.format {
-                    Format::Mitsuba3 if options.label.starts_with("mitsuba3") => &entry.files[1],
+                let file = options.work_dir.join(match (options.format, options.dictionary) {
+                    (Format::Mitsuba3, true) => &entry.files[1],
                     _ => &entry.files[0],
                 });
                 renderer.load(&file, &integrator.mitsuba(), entry.measurements)?;
@@ -339,7 +444,8 @@ pub fn run_external(
                     run.not_run.push(job_name);
                     continue;
                 }
-                let o = CaseOutcome::judged(&labels, &job, &plan, &sampled, &case.spec.sensitivity());
+                let o =
+                    CaseOutcome::judged(&labels, &job, &plan, &sampled, &case.spec.sensitivity());
                 observer.job_finished(&o);
                 run.outcomes.push(o);
             }

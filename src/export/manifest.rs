@@ -82,7 +82,13 @@ pub struct Export {
 fn slug(name: &str) -> String {
     let s: String = name
         .chars()
-        .map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '-' })
+        .map(|c| {
+            if c.is_ascii_alphanumeric() {
+                c.to_ascii_lowercase()
+            } else {
+                '-'
+            }
+        })
         .collect();
     let mut out = String::new();
     for part in s.split('-').filter(|p| !p.is_empty()) {
@@ -110,12 +116,20 @@ pub fn export_suite(suite: &ResolvedSuite, format: Format) -> Export {
         let lowered = match lower_scene(&case.spec.scene) {
             Ok(l) => l,
             Err(Unsupported(reason)) => {
-                manifest.not_exported.push(Skipped { case: case.spec.name.clone(), sensor_index: None, reason });
+                manifest.not_exported.push(Skipped {
+                    case: case.spec.name.clone(),
+                    sensor_index: None,
+                    reason,
+                });
                 continue;
             }
         };
         for (k, sensor) in case.sensors.iter().enumerate() {
-            let skip = |reason: String| Skipped { case: case.spec.name.clone(), sensor_index: Some(k), reason };
+            let skip = |reason: String| Skipped {
+                case: case.spec.name.clone(),
+                sensor_index: Some(k),
+                reason,
+            };
             let meter = match lower_sensor(case, k, &lowered) {
                 Ok(m) => m,
                 Err(Unsupported(r)) => {
@@ -124,9 +138,21 @@ pub fn export_suite(suite: &ResolvedSuite, format: Format) -> Export {
                 }
             };
             let scene = scene_for(&lowered, &meter);
-            let stem = format!("{:02}-{}-{}{k}", case.index + 1, slug(&case.spec.name), sensor.kind);
+            let stem = format!(
+                "{:02}-{}-{}{k}",
+                case.index + 1,
+                slug(&case.spec.name),
+                sensor.kind
+            );
             let header = vec![
-                format!("furnace {} export of suite \"{}\", case \"{}\" (scene {}), sensor {k} ({}).", env!("CARGO_PKG_VERSION"), suite.suite.name, case.spec.name, case.scene_name(), sensor.kind),
+                format!(
+                    "furnace {} export of suite \"{}\", case \"{}\" (scene {}), sensor {k} ({}).",
+                    env!("CARGO_PKG_VERSION"),
+                    suite.suite.name,
+                    case.spec.name,
+                    case.scene_name(),
+                    sensor.kind
+                ),
                 format!("Measurements ({}): {}.", meter.measurements(), meter.what()),
                 format!("Expected: {:?} ({}).", sensor.expected, sensor.source),
             ];
@@ -148,10 +174,16 @@ pub fn export_suite(suite: &ResolvedSuite, format: Format) -> Export {
                 }
             };
             let mut notes = Vec::new();
-            if let Meter::Irradiance { host, region: super::model::MeterRegion::Shape { offset, .. } } = &meter {
+            if let Meter::Irradiance {
+                host,
+                region: super::model::MeterRegion::Shape { offset, .. },
+            } = &meter
+            {
                 notes.push(format!("the meter's region is a shape of its own with primitive {host}'s material; primitive {host} is moved back by {offset:e} along its front normal so that the two do not coincide (behind the meter, it is outside the hemisphere the meter sees)"));
             }
-            if let (Meter::Radiance { .. }, crate::suite::SensorSpec::RadianceMeterSpec(m)) = (&meter, &case.spec.sensors[k]) {
+            if let (Meter::Radiance { .. }, crate::suite::SensorSpec::RadianceMeterSpec(m)) =
+                (&meter, &case.spec.sensors[k])
+            {
                 if m.on_primitive.is_some() {
                     notes.push(format!("the meter lies on primitive {:?}: its origin is moved along its direction by {:e} of the primitive's size (radiance is constant along a ray in vacuum)", m.on_primitive, super::model::HOST_OFFSET));
                 }

@@ -154,16 +154,27 @@ pub fn scene_tree(scene: &Lowered, meter: &Meter) -> Result<Node, Unsupported> {
     let mut root = Node::new("scene", "scene", "scene");
     for (i, p) in scene.primitives.iter().enumerate() {
         let mut n = primitive(p, shape(&p.shape, &format!("primitive_{i}"))?);
-        if let Meter::Irradiance { host, region: MeterRegion::Whole } = meter {
+        if let Meter::Irradiance {
+            host,
+            region: MeterRegion::Whole,
+        } = meter
+        {
             if *host == i {
-                n = n.child(sensor_parts(Node::new("sensor", "irradiancemeter", "sensor"), 1, 1));
+                n = n.child(sensor_parts(
+                    Node::new("sensor", "irradiancemeter", "sensor"),
+                    1,
+                    1,
+                ));
             }
         }
         root = root.child(n);
     }
     for (i, l) in scene.lights.iter().enumerate() {
         match *l {
-            LightSpec::Point { position, intensity } => {
+            LightSpec::Point {
+                position,
+                intensity,
+            } => {
                 root = root.child(
                     Node::new("emitter", "point", &format!("light_{i}"))
                         .param("position", Value::Point(position.into()))
@@ -171,7 +182,9 @@ pub fn scene_tree(scene: &Lowered, meter: &Meter) -> Result<Node, Unsupported> {
                 )
             }
             LightSpec::Beam { .. } => {
-                return Err(Unsupported("a collimated beam (see the scene's reason)".into()))
+                return Err(Unsupported(
+                    "a collimated beam (see the scene's reason)".into(),
+                ))
             }
         }
     }
@@ -185,21 +198,39 @@ pub fn scene_tree(scene: &Lowered, meter: &Meter) -> Result<Node, Unsupported> {
                 1,
             ))
         }
-        Meter::Irradiance { host, region: MeterRegion::Shape { shape: s, .. } } => {
+        Meter::Irradiance {
+            host,
+            region: MeterRegion::Shape { shape: s, .. },
+        } => {
             // The region as a shape of its own, with its host's material and emission.
             let host = &scene.primitives[*host];
             let n = primitive(host, shape(s, "meter")?);
-            root = root.child(n.child(sensor_parts(Node::new("sensor", "irradiancemeter", "sensor"), 1, 1)));
+            root = root.child(n.child(sensor_parts(
+                Node::new("sensor", "irradiancemeter", "sensor"),
+                1,
+                1,
+            )));
         }
         Meter::Irradiance { .. } => {}
-        Meter::Pinhole { position, forward, up, fov_degrees, width, height } => {
+        Meter::Pinhole {
+            position,
+            forward,
+            up,
+            fov_degrees,
+            width,
+            height,
+        } => {
             root = root.child(sensor_parts(
                 Node::new("sensor", "perspective", "sensor")
                     .param("fov", Value::Float(*fov_degrees))
                     .param("fov_axis", Value::Str("x".into()))
                     .param(
                         "to_world",
-                        Value::LookAt { origin: *position, target: *position + *forward, up: *up },
+                        Value::LookAt {
+                            origin: *position,
+                            target: *position + *forward,
+                            up: *up,
+                        },
                     ),
                 *width,
                 *height,
@@ -218,13 +249,21 @@ fn triple(v: DVec3, sep: &str) -> String {
 }
 
 fn xml_escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;").replace("--", "- -")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+        .replace("--", "- -")
 }
 
 fn xml_node(out: &mut String, n: &Node, depth: usize) {
     let pad = "    ".repeat(depth);
     // Ids are unique in a file: only the scene's own children carry theirs.
-    let id = if depth == 1 { format!(" id=\"{}\"", n.key) } else { String::new() };
+    let id = if depth == 1 {
+        format!(" id=\"{}\"", n.key)
+    } else {
+        String::new()
+    };
     let _ = writeln!(out, "{pad}<{} type=\"{}\"{id}>", n.element, n.kind);
     for (name, v) in &n.params {
         let p = format!("{pad}    ");
@@ -284,9 +323,15 @@ fn py_value(v: &Value) -> String {
         Value::Bool(x) => if *x { "True" } else { "False" }.into(),
         Value::Str(x) => py_str(x),
         Value::Point(x) | Value::Vector(x) => format!("[{}]", triple(*x, ", ")),
-        Value::Grey(x) => format!("{{\"type\": \"rgb\", \"value\": [{}]}}", triple(DVec3::splat(*x), ", ")),
+        Value::Grey(x) => format!(
+            "{{\"type\": \"rgb\", \"value\": [{}]}}",
+            triple(DVec3::splat(*x), ", ")
+        ),
         Value::Matrix(m) => {
-            let rows: Vec<String> = m.iter().map(|r| format!("[{}]", r.map(num).join(", "))).collect();
+            let rows: Vec<String> = m
+                .iter()
+                .map(|r| format!("[{}]", r.map(num).join(", ")))
+                .collect();
             format!("T([{}])", rows.join(", "))
         }
         Value::LookAt { origin, target, up } => format!(

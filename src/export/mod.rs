@@ -16,10 +16,16 @@ mod renderer;
 
 pub use external::{run_external, ExternalError, ExternalOptions, Integrator};
 pub use manifest::{export_suite, Entry, Export, Format, Manifest, Skipped};
-pub use mitsuba::{python as mitsuba_python, scene_tree as mitsuba_tree, xml as mitsuba_xml, Node, Value};
-pub use model::{lower_scene, lower_sensor, scene_for, Lowered, Meter, MeterRegion, Unsupported, HOST_OFFSET};
+pub use mitsuba::{
+    python as mitsuba_python, scene_tree as mitsuba_tree, xml as mitsuba_xml, Node, Value,
+};
+pub use model::{
+    lower_scene, lower_sensor, scene_for, Lowered, Meter, MeterRegion, Unsupported, HOST_OFFSET,
+};
 pub use pbrt::{pbrt_fov, scene_file as pbrt_scene, MAX_DEPTH as PBRT_MAX_DEPTH};
-pub use renderer::{ChunkValues, CommandRenderer, MitsubaRenderer, Renderer, RendererError, MAX_SPP_PER_PIXEL};
+pub use renderer::{
+    ChunkValues, CommandRenderer, MitsubaRenderer, Renderer, RendererError, MAX_SPP_PER_PIXEL,
+};
 
 #[cfg(test)]
 mod tests;

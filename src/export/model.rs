@@ -161,12 +161,10 @@ pub fn lower_scene(spec: &SceneSpec) -> Result<Lowered, Unsupported> {
     for p in &primitives {
         match p.material {
             MaterialSpec::Black | MaterialSpec::Lambertian { .. } => {}
-            _ => {
-                return unsupported(format!(
-                    "material {:?}: only `black` and `lambertian` map to the renderers' diffuse BSDF",
-                    p.material
-                ))
-            }
+            _ => return unsupported(format!(
+                "material {:?}: only `black` and `lambertian` map to the renderers' diffuse BSDF",
+                p.material
+            )),
         }
     }
     if lights.iter().any(|l| matches!(l, LightSpec::Beam { .. })) {
@@ -234,10 +232,14 @@ fn unit(v: [f64; 3]) -> DVec3 {
 fn plane_normal(p: &PrimitiveSpec) -> Option<DVec3> {
     match p.shape {
         ShapeSpec::Disk { normal, .. } => Some(unit(normal)),
-        ShapeSpec::Parallelogram { e1, e2, .. } => {
-            Some(DVec3::from_array(e1).cross(DVec3::from_array(e2)).normalize())
-        }
-        ShapeSpec::Triangle { vertices: [v0, v1, v2] } => {
+        ShapeSpec::Parallelogram { e1, e2, .. } => Some(
+            DVec3::from_array(e1)
+                .cross(DVec3::from_array(e2))
+                .normalize(),
+        ),
+        ShapeSpec::Triangle {
+            vertices: [v0, v1, v2],
+        } => {
             let (v0, v1, v2) = (DVec3::from(v0), DVec3::from(v1), DVec3::from(v2));
             Some((v1 - v0).cross(v2 - v0).normalize())
         }
@@ -252,7 +254,9 @@ fn extent(s: &ShapeSpec) -> f64 {
         ShapeSpec::Parallelogram { e1, e2, .. } => {
             DVec3::from(e1).length().max(DVec3::from(e2).length())
         }
-        ShapeSpec::Triangle { vertices: [v0, v1, v2] } => {
+        ShapeSpec::Triangle {
+            vertices: [v0, v1, v2],
+        } => {
             let (v0, v1, v2) = (DVec3::from(v0), DVec3::from(v1), DVec3::from(v2));
             (v1 - v0).length().max((v2 - v0).length())
         }
@@ -303,10 +307,19 @@ pub fn lower_sensor(
                             radius,
                         },
                         RegionSpec::Rectangle { corner, e1, e2 } => {
-                            let (c, e1, e2) = (DVec3::from(corner), DVec3::from(e1), DVec3::from(e2));
+                            let (c, e1, e2) =
+                                (DVec3::from(corner), DVec3::from(e1), DVec3::from(e2));
                             // The same front side as the host's.
-                            let (c, e1, e2) = if e1.cross(e2).dot(n) >= 0.0 { (c, e1, e2) } else { (c, e2, e1) };
-                            ShapeSpec::Parallelogram { corner: a(c), e1: a(e1), e2: a(e2) }
+                            let (c, e1, e2) = if e1.cross(e2).dot(n) >= 0.0 {
+                                (c, e1, e2)
+                            } else {
+                                (c, e2, e1)
+                            };
+                            ShapeSpec::Parallelogram {
+                                corner: a(c),
+                                e1: a(e1),
+                                e2: a(e2),
+                            }
                         }
                         RegionSpec::Whole => unreachable!("matched above"),
                     };
@@ -316,7 +329,10 @@ pub fn lower_sensor(
                     }
                 }
             };
-            Ok(Meter::Irradiance { host: m.primitive, region })
+            Ok(Meter::Irradiance {
+                host: m.primitive,
+                region,
+            })
         }
         SensorSpec::PinholeSpec(p) => Ok(Meter::Pinhole {
             position: DVec3::from_array(p.position),
@@ -333,10 +349,34 @@ pub fn lower_sensor(
 pub fn translated(shape: &ShapeSpec, by: DVec3) -> ShapeSpec {
     let t = |p: [f64; 3]| (DVec3::from(p) + by).to_array();
     match *shape {
-        ShapeSpec::Sphere { center, radius, inward } => ShapeSpec::Sphere { center: t(center), radius, inward },
-        ShapeSpec::Disk { center, normal, radius } => ShapeSpec::Disk { center: t(center), normal, radius },
-        ShapeSpec::Parallelogram { corner, e1, e2 } => ShapeSpec::Parallelogram { corner: t(corner), e1, e2 },
-        ShapeSpec::Triangle { vertices: [v0, v1, v2] } => ShapeSpec::Triangle { vertices: [t(v0), t(v1), t(v2)] },
+        ShapeSpec::Sphere {
+            center,
+            radius,
+            inward,
+        } => ShapeSpec::Sphere {
+            center: t(center),
+            radius,
+            inward,
+        },
+        ShapeSpec::Disk {
+            center,
+            normal,
+            radius,
+        } => ShapeSpec::Disk {
+            center: t(center),
+            normal,
+            radius,
+        },
+        ShapeSpec::Parallelogram { corner, e1, e2 } => ShapeSpec::Parallelogram {
+            corner: t(corner),
+            e1,
+            e2,
+        },
+        ShapeSpec::Triangle {
+            vertices: [v0, v1, v2],
+        } => ShapeSpec::Triangle {
+            vertices: [t(v0), t(v1), t(v2)],
+        },
     }
 }
 
@@ -344,7 +384,11 @@ pub fn translated(shape: &ShapeSpec, by: DVec3) -> ShapeSpec {
 /// host back by the offset, along the host's front normal.
 pub fn scene_for(scene: &Lowered, meter: &Meter) -> Lowered {
     let mut out = scene.clone();
-    if let Meter::Irradiance { host, region: MeterRegion::Shape { offset, .. } } = meter {
+    if let Meter::Irradiance {
+        host,
+        region: MeterRegion::Shape { offset, .. },
+    } = meter
+    {
         let p = &mut out.primitives[*host];
         let n = plane_normal(p).unwrap_or(DVec3::ZERO);
         p.shape = translated(&p.shape, -n * *offset);

@@ -39,8 +39,21 @@ pub fn pbrt_fov(fov_degrees: f64, width: usize, height: usize) -> f64 {
 }
 
 /// The `.pbrt` file for `meter` in `scene`; `header` lines become comments.
-pub fn scene_file(scene: &Lowered, meter: &Meter, header: &[String], spp: u32) -> Result<String, Unsupported> {
-    let Meter::Pinhole { position, forward, up, fov_degrees, width, height } = meter else {
+pub fn scene_file(
+    scene: &Lowered,
+    meter: &Meter,
+    header: &[String],
+    spp: u32,
+) -> Result<String, Unsupported> {
+    let Meter::Pinhole {
+        position,
+        forward,
+        up,
+        fov_degrees,
+        width,
+        height,
+    } = meter
+    else {
         return Err(Unsupported(
             "pbrt-v4 has no radiance meter or irradiance meter (its cameras are perspective, orthographic, realistic and spherical); only pinhole cameras are exported".into(),
         ));
@@ -52,50 +65,92 @@ pub fn scene_file(scene: &Lowered, meter: &Meter, header: &[String], spp: u32) -
     out += "# Format: pbrt-v4 scene description, https://pbrt.org/fileformat-v4\n";
     out += "# Render: pbrt --spp N --seed S this.pbrt (writes the film's EXR)\n\n";
     out += "Scale -1 1 1  # pbrt's camera space is left-handed: image columns run along forward × up\n";
-    let _ = writeln!(out, "LookAt {}  {}  {}", triple(*position), triple(*position + *forward), triple(*up));
+    let _ = writeln!(
+        out,
+        "LookAt {}  {}  {}",
+        triple(*position),
+        triple(*position + *forward),
+        triple(*up)
+    );
     let _ = writeln!(
         out,
         "Camera \"perspective\" \"float fov\" [ {} ]  # {} degrees across the width",
         num(pbrt_fov(*fov_degrees, *width, *height)),
         num(*fov_degrees)
     );
-    let _ = writeln!(out, "Sampler \"independent\" \"integer pixelsamples\" [ {spp} ]");
-    let _ = writeln!(out, "Integrator \"path\" \"integer maxdepth\" [ {MAX_DEPTH} ]");
+    let _ = writeln!(
+        out,
+        "Sampler \"independent\" \"integer pixelsamples\" [ {spp} ]"
+    );
+    let _ = writeln!(
+        out,
+        "Integrator \"path\" \"integer maxdepth\" [ {MAX_DEPTH} ]"
+    );
     let _ = writeln!(
         out,
         "Film \"rgb\" \"integer xresolution\" [ {width} ] \"integer yresolution\" [ {height} ] \"string filename\" [ \"furnace.exr\" ]"
     );
-    out += "PixelFilter \"box\" \"float xradius\" [ 0.5 ] \"float yradius\" [ 0.5 ]\n\nWorldBegin\n";
+    out +=
+        "PixelFilter \"box\" \"float xradius\" [ 0.5 ] \"float yradius\" [ 0.5 ]\n\nWorldBegin\n";
     for (i, p) in scene.primitives.iter().enumerate() {
         let albedo = match p.material {
             MaterialSpec::Lambertian { albedo } => albedo,
             _ => 0.0,
         };
         let _ = writeln!(out, "\n# primitive {i}\nAttributeBegin");
-        let _ = writeln!(out, "    Material \"diffuse\" \"rgb reflectance\" [ {} ]", triple(DVec3::splat(albedo)));
+        let _ = writeln!(
+            out,
+            "    Material \"diffuse\" \"rgb reflectance\" [ {} ]",
+            triple(DVec3::splat(albedo))
+        );
         if let Some(le) = p.emission.filter(|&le| le > 0.0) {
-            let _ = writeln!(out, "    AreaLightSource \"diffuse\" \"rgb L\" [ {} ]", triple(DVec3::splat(le)));
+            let _ = writeln!(
+                out,
+                "    AreaLightSource \"diffuse\" \"rgb L\" [ {} ]",
+                triple(DVec3::splat(le))
+            );
         }
         match p.shape {
-            ShapeSpec::Sphere { center, radius, inward } => {
+            ShapeSpec::Sphere {
+                center,
+                radius,
+                inward,
+            } => {
                 let _ = writeln!(out, "    Translate {}", triple(center.into()));
                 if inward {
                     out += "    ReverseOrientation  # normals point inwards: seen from inside\n";
                 }
-                let _ = writeln!(out, "    Shape \"sphere\" \"float radius\" [ {} ]", num(radius));
+                let _ = writeln!(
+                    out,
+                    "    Shape \"sphere\" \"float radius\" [ {} ]",
+                    num(radius)
+                );
             }
-            ShapeSpec::Disk { center, normal, radius } => {
+            ShapeSpec::Disk {
+                center,
+                normal,
+                radius,
+            } => {
                 // pbrt's disk lies in z = 0 with normal +z: turned onto `normal`.
                 let n = DVec3::from(normal).normalize();
                 let _ = writeln!(out, "    Translate {}", triple(center.into()));
                 let axis = DVec3::Z.cross(n);
                 if axis.length() > 1e-12 {
                     let angle = n.z.clamp(-1.0, 1.0).acos().to_degrees();
-                    let _ = writeln!(out, "    Rotate {} {}", num(angle), triple(axis.normalize()));
+                    let _ = writeln!(
+                        out,
+                        "    Rotate {} {}",
+                        num(angle),
+                        triple(axis.normalize())
+                    );
                 } else if n.z < 0.0 {
                     out += "    Rotate 180.0 1.0 0.0 0.0\n";
                 }
-                let _ = writeln!(out, "    Shape \"disk\" \"float radius\" [ {} ]", num(radius));
+                let _ = writeln!(
+                    out,
+                    "    Shape \"disk\" \"float radius\" [ {} ]",
+                    num(radius)
+                );
             }
             ShapeSpec::Parallelogram { corner, e1, e2 } => {
                 let (c, e1, e2) = (DVec3::from(corner), DVec3::from(e1), DVec3::from(e2));
@@ -108,7 +163,9 @@ pub fn scene_file(scene: &Lowered, meter: &Meter, header: &[String], spp: u32) -
                     triple(c + e2)
                 );
             }
-            ShapeSpec::Triangle { vertices: [v0, v1, v2] } => {
+            ShapeSpec::Triangle {
+                vertices: [v0, v1, v2],
+            } => {
                 let _ = writeln!(
                     out,
                     "    Shape \"trianglemesh\" \"point3 P\" [ {}  {}  {} ] \"integer indices\" [ 0 1 2 ]",
@@ -122,7 +179,10 @@ pub fn scene_file(scene: &Lowered, meter: &Meter, header: &[String], spp: u32) -
     }
     for l in &scene.lights {
         match *l {
-            LightSpec::Point { position, intensity } => {
+            LightSpec::Point {
+                position,
+                intensity,
+            } => {
                 let _ = writeln!(
                     out,
                     "\nLightSource \"point\" \"rgb I\" [ {} ] \"point3 from\" [ {} ]",
@@ -131,7 +191,9 @@ pub fn scene_file(scene: &Lowered, meter: &Meter, header: &[String], spp: u32) -
                 );
             }
             LightSpec::Beam { .. } => {
-                return Err(Unsupported("a collimated beam (see the scene's reason)".into()))
+                return Err(Unsupported(
+                    "a collimated beam (see the scene's reason)".into(),
+                ))
             }
         }
     }

@@ -21,11 +21,19 @@ pub const MITSUBA_DRIVER: &str = include_str!("../../scripts/mitsuba_driver.py")
 #[derive(Debug, Error)]
 pub enum RendererError {
     #[error("cannot start {program}: {source}")]
-    Spawn { program: String, source: std::io::Error },
+    Spawn {
+        program: String,
+        source: std::io::Error,
+    },
     #[error("{renderer}: {message}")]
     Failed { renderer: String, message: String },
     #[error("{renderer} answered {got} values for a sensor of {want} measurements: {detail}")]
-    Count { renderer: String, got: usize, want: usize, detail: String },
+    Count {
+        renderer: String,
+        got: usize,
+        want: usize,
+        detail: String,
+    },
 }
 
 /// One render call's chunk values (one vector of per-measurement values per seed) and its
@@ -42,7 +50,12 @@ pub trait Renderer {
     fn version(&self) -> String;
     /// Makes `scene` (an exported file) the scene of the next renders, with `integrator`
     /// (the renderer's own description of it) and `measurements` values per chunk.
-    fn load(&mut self, scene: &Path, integrator: &serde_json::Value, measurements: usize) -> Result<(), RendererError>;
+    fn load(
+        &mut self,
+        scene: &Path,
+        integrator: &serde_json::Value,
+        measurements: usize,
+    ) -> Result<(), RendererError>;
     /// One chunk of `spp` samples per pixel for each seed.
     fn render(&mut self, spp: u32, seeds: &[u32]) -> Result<ChunkValues, RendererError>;
 }
@@ -105,7 +118,10 @@ impl MitsubaRenderer {
     pub fn start(python: &Path, work_dir: &Path, variant: &str) -> Result<Self, RendererError> {
         let driver = work_dir.join("mitsuba_driver.py");
         let program = python.display().to_string();
-        std::fs::write(&driver, MITSUBA_DRIVER).map_err(|source| RendererError::Spawn { program: driver.display().to_string(), source })?;
+        std::fs::write(&driver, MITSUBA_DRIVER).map_err(|source| RendererError::Spawn {
+            program: driver.display().to_string(),
+            source,
+        })?;
         let mut child = Command::new(python)
             .arg("-u")
             .arg(&driver)
@@ -113,18 +129,39 @@ impl MitsubaRenderer {
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())
             .spawn()
-            .map_err(|source| RendererError::Spawn { program: program.clone(), source })?;
+            .map_err(|source| RendererError::Spawn {
+                program: program.clone(),
+                source,
+            })?;
         let stderr = Tail::default();
         if let Some(e) = child.stderr.take() {
             stderr.drain(e);
         }
         let stdin = child.stdin.take().expect("stdin is piped");
         let stdout = BufReader::new(child.stdout.take().expect("stdout is piped"));
-        let mut r = Self { child, stdin, stdout, stderr, variant: variant.into(), version: String::new(), measurements: 1 };
+        let mut r = Self {
+            child,
+            stdin,
+            stdout,
+            stderr,
+            variant: variant.into(),
+            version: String::new(),
+            measurements: 1,
+        };
         let hello = r.ask(&serde_json::json!({"op": "hello"}))?;
-        let variants: Vec<String> = hello["variants"].as_array().map(|v| v.iter().filter_map(|s| s.as_str().map(String::from)).collect()).unwrap_or_default();
+        let variants: Vec<String> = hello["variants"]
+            .as_array()
+            .map(|v| {
+                v.iter()
+                    .filter_map(|s| s.as_str().map(String::from))
+                    .collect()
+            })
+            .unwrap_or_default();
         if !variants.iter().any(|v| v == variant) {
-            return Err(r.failed(format!("variant {variant:?} is not one of this Mitsuba's: {}", variants.join(", "))));
+            return Err(r.failed(format!(
+                "variant {variant:?} is not one of this Mitsuba's: {}",
+                variants.join(", ")
+            )));
         }
         r.version = format!(
             "Mitsuba {} (Dr.Jit {}, Python {}), variant {variant}{}",
@@ -140,7 +177,10 @@ impl MitsubaRenderer {
     }
 
     fn failed(&self, message: String) -> RendererError {
-        RendererError::Failed { renderer: format!("Mitsuba ({})", self.variant), message }
+        RendererError::Failed {
+            renderer: format!("Mitsuba ({})", self.variant),
+            message,
+        }
     }
 
     fn ask(&mut self, req: &serde_json::Value) -> Result<serde_json::Value, RendererError> {
@@ -150,10 +190,19 @@ impl MitsubaRenderer {
         if !matches!(read, Ok(n) if n > 0) {
             // The process died (an import error, an abort inside LLVM): say what it said.
             std::thread::sleep(std::time::Duration::from_millis(200));
-            let status = self.child.try_wait().ok().flatten().map_or("running".into(), |s| s.to_string());
-            return Err(self.failed(format!("the driver stopped answering ({status}); its stderr ends:\n{}", self.stderr.text())));
+            let status = self
+                .child
+                .try_wait()
+                .ok()
+                .flatten()
+                .map_or("running".into(), |s| s.to_string());
+            return Err(self.failed(format!(
+                "the driver stopped answering ({status}); its stderr ends:\n{}",
+                self.stderr.text()
+            )));
         }
-        let answer: serde_json::Value = serde_json::from_str(&line).map_err(|e| self.failed(format!("unreadable answer {line:?}: {e}")))?;
+        let answer: serde_json::Value = serde_json::from_str(&line)
+            .map_err(|e| self.failed(format!("unreadable answer {line:?}: {e}")))?;
         if let Some(e) = answer.get("error").and_then(|e| e.as_str()) {
             return Err(self.failed(e.to_string()));
         }
@@ -162,9 +211,17 @@ impl MitsubaRenderer {
 
     /// Renders the XML file `scene` (its own integrator) once: for checking that it is the
     /// same scene as its Python module.
-    pub fn render_xml(&mut self, scene: &Path, spp: u32, seed: u32) -> Result<Vec<f64>, RendererError> {
+    pub fn render_xml(
+        &mut self,
+        scene: &Path,
+        spp: u32,
+        seed: u32,
+    ) -> Result<Vec<f64>, RendererError> {
         let a = self.ask(&serde_json::json!({"op": "load_xml", "scene": scene, "variant": self.variant, "spp": spp, "seed": seed}))?;
-        Ok(a["values"].as_array().map(|v| v.iter().map(|x| value(x).unwrap_or(f64::NAN)).collect()).unwrap_or_default())
+        Ok(a["values"]
+            .as_array()
+            .map(|v| v.iter().map(|x| value(x).unwrap_or(f64::NAN)).collect())
+            .unwrap_or_default())
     }
 }
 
@@ -180,11 +237,24 @@ impl Renderer for MitsubaRenderer {
         self.version.clone()
     }
 
-    fn load(&mut self, scene: &Path, integrator: &serde_json::Value, measurements: usize) -> Result<(), RendererError> {
+    fn load(
+        &mut self,
+        scene: &Path,
+        integrator: &serde_json::Value,
+        measurements: usize,
+    ) -> Result<(), RendererError> {
         let a = self.ask(&serde_json::json!({"op": "load", "scene": scene, "variant": self.variant, "integrator": integrator}))?;
-        let px = a["pixels"].as_array().map(|p| p.iter().filter_map(|v| v.as_u64()).product::<u64>()).unwrap_or(0) as usize;
+        let px = a["pixels"]
+            .as_array()
+            .map(|p| p.iter().filter_map(|v| v.as_u64()).product::<u64>())
+            .unwrap_or(0) as usize;
         if px != measurements {
-            return Err(RendererError::Count { renderer: self.version.clone(), got: px, want: measurements, detail: format!("{} loads with a film of {px} pixels", scene.display()) });
+            return Err(RendererError::Count {
+                renderer: self.version.clone(),
+                got: px,
+                want: measurements,
+                detail: format!("{} loads with a film of {px} pixels", scene.display()),
+            });
         }
         self.measurements = measurements;
         Ok(())
@@ -195,16 +265,31 @@ impl Renderer for MitsubaRenderer {
         let rows = a["values"].as_array().cloned().unwrap_or_default();
         let mut values = Vec::with_capacity(rows.len());
         for row in &rows {
-            let v: Vec<f64> = row.as_array().map(|r| r.iter().map(|x| value(x).unwrap_or(f64::NAN)).collect()).unwrap_or_default();
+            let v: Vec<f64> = row
+                .as_array()
+                .map(|r| r.iter().map(|x| value(x).unwrap_or(f64::NAN)).collect())
+                .unwrap_or_default();
             if v.len() != self.measurements {
-                return Err(RendererError::Count { renderer: self.version.clone(), got: v.len(), want: self.measurements, detail: "one chunk's film".into() });
+                return Err(RendererError::Count {
+                    renderer: self.version.clone(),
+                    got: v.len(),
+                    want: self.measurements,
+                    detail: "one chunk's film".into(),
+                });
             }
             values.push(v);
         }
         if values.len() != seeds.len() {
-            return Err(self.failed(format!("{} chunks answered for {} seeds", values.len(), seeds.len())));
+            return Err(self.failed(format!(
+                "{} chunks answered for {} seeds",
+                values.len(),
+                seeds.len()
+            )));
         }
-        Ok(ChunkValues { values, seconds: a["seconds"].as_f64().unwrap_or(0.0) })
+        Ok(ChunkValues {
+            values,
+            seconds: a["seconds"].as_f64().unwrap_or(0.0),
+        })
     }
 }
 
@@ -218,12 +303,22 @@ pub struct CommandRenderer {
 
 impl CommandRenderer {
     pub fn new(template: &str) -> Self {
-        Self { template: template.into(), scene: PathBuf::new(), measurements: 1 }
+        Self {
+            template: template.into(),
+            scene: PathBuf::new(),
+            measurements: 1,
+        }
     }
 
     fn command(&self, seed: u32, spp: u32) -> String {
-        let quoted = format!("'{}'", self.scene.display().to_string().replace('\'', r"'\''"));
-        self.template.replace("{scene}", &quoted).replace("{seed}", &seed.to_string()).replace("{spp}", &spp.to_string())
+        let quoted = format!(
+            "'{}'",
+            self.scene.display().to_string().replace('\'', r"'\''")
+        );
+        self.template
+            .replace("{scene}", &quoted)
+            .replace("{seed}", &seed.to_string())
+            .replace("{spp}", &spp.to_string())
     }
 }
 
@@ -232,7 +327,12 @@ impl Renderer for CommandRenderer {
         format!("command `{}`", self.template)
     }
 
-    fn load(&mut self, scene: &Path, _integrator: &serde_json::Value, measurements: usize) -> Result<(), RendererError> {
+    fn load(
+        &mut self,
+        scene: &Path,
+        _integrator: &serde_json::Value,
+        measurements: usize,
+    ) -> Result<(), RendererError> {
         self.scene = scene.to_owned();
         self.measurements = measurements;
         Ok(())
@@ -243,18 +343,46 @@ impl Renderer for CommandRenderer {
         let mut values = Vec::with_capacity(seeds.len());
         for &seed in seeds {
             let cmd = self.command(seed, spp);
-            let fail = |message: String| RendererError::Failed { renderer: format!("`{cmd}`"), message };
-            let out = Command::new("sh").arg("-c").arg(&cmd).stdin(Stdio::null()).output().map_err(|source| RendererError::Spawn { program: cmd.clone(), source })?;
+            let fail = |message: String| RendererError::Failed {
+                renderer: format!("`{cmd}`"),
+                message,
+            };
+            let out = Command::new("sh")
+                .arg("-c")
+                .arg(&cmd)
+                .stdin(Stdio::null())
+                .output()
+                .map_err(|source| RendererError::Spawn {
+                    program: cmd.clone(),
+                    source,
+                })?;
             if !out.status.success() {
-                return Err(fail(format!("exited with {}: {}", out.status, String::from_utf8_lossy(&out.stderr).trim())));
+                return Err(fail(format!(
+                    "exited with {}: {}",
+                    out.status,
+                    String::from_utf8_lossy(&out.stderr).trim()
+                )));
             }
             let text = String::from_utf8_lossy(&out.stdout);
-            let v = text.split_whitespace().map(|w| parse_number(w).ok_or_else(|| fail(format!("printed {w:?}, not a number")))).collect::<Result<Vec<f64>, _>>()?;
+            let v = text
+                .split_whitespace()
+                .map(|w| {
+                    parse_number(w).ok_or_else(|| fail(format!("printed {w:?}, not a number")))
+                })
+                .collect::<Result<Vec<f64>, _>>()?;
             if v.len() != self.measurements {
-                return Err(RendererError::Count { renderer: format!("`{cmd}`"), got: v.len(), want: self.measurements, detail: format!("it printed {:?}", text.trim()) });
+                return Err(RendererError::Count {
+                    renderer: format!("`{cmd}`"),
+                    got: v.len(),
+                    want: self.measurements,
+                    detail: format!("it printed {:?}", text.trim()),
+                });
             }
             values.push(v);
         }
-        Ok(ChunkValues { values, seconds: start.elapsed().as_secs_f64() })
+        Ok(ChunkValues {
+            values,
+            seconds: start.elapsed().as_secs_f64(),
+        })
     }
 }

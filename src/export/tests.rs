@@ -18,25 +18,48 @@ fn points(s: &ShapeSpec) -> Vec<(DVec3, DVec3)> {
     for &u in &grid {
         for &v in &grid {
             out.push(match *s {
-                ShapeSpec::Sphere { center, radius, inward } => {
+                ShapeSpec::Sphere {
+                    center,
+                    radius,
+                    inward,
+                } => {
                     let (z, phi) = (2.0 * u - 1.0, 2.0 * PI * v);
                     let r = (1.0 - z * z).sqrt();
                     let d = DVec3::new(r * phi.cos(), r * phi.sin(), z);
-                    (DVec3::from(center) + radius * d, if inward { -d } else { d })
+                    (
+                        DVec3::from(center) + radius * d,
+                        if inward { -d } else { d },
+                    )
                 }
-                ShapeSpec::Disk { center, normal, radius } => {
+                ShapeSpec::Disk {
+                    center,
+                    normal,
+                    radius,
+                } => {
                     let (t, b, n) = frame(DVec3::from(normal).normalize());
                     let (r, phi) = (radius * u.sqrt(), 2.0 * PI * v);
                     (DVec3::from(center) + r * (phi.cos() * t + phi.sin() * b), n)
                 }
                 ShapeSpec::Parallelogram { corner, e1, e2 } => {
                     let (e1, e2) = (DVec3::from(e1), DVec3::from(e2));
-                    (DVec3::from(corner) + u * e1 + v * e2, e1.cross(e2).normalize())
+                    (
+                        DVec3::from(corner) + u * e1 + v * e2,
+                        e1.cross(e2).normalize(),
+                    )
                 }
-                ShapeSpec::Triangle { vertices: [a, b, c] } => {
+                ShapeSpec::Triangle {
+                    vertices: [a, b, c],
+                } => {
                     let (a, b, c) = (DVec3::from(a), DVec3::from(b), DVec3::from(c));
-                    let (u, v) = if u + v > 1.0 { (1.0 - u, 1.0 - v) } else { (u, v) };
-                    (a + u * (b - a) + v * (c - a), (b - a).cross(c - a).normalize())
+                    let (u, v) = if u + v > 1.0 {
+                        (1.0 - u, 1.0 - v)
+                    } else {
+                        (u, v)
+                    };
+                    (
+                        a + u * (b - a) + v * (c - a),
+                        (b - a).cross(c - a).normalize(),
+                    )
                 }
             });
         }
@@ -49,15 +72,23 @@ fn area(s: &ShapeSpec) -> f64 {
         ShapeSpec::Sphere { radius, .. } => 4.0 * PI * radius * radius,
         ShapeSpec::Disk { radius, .. } => PI * radius * radius,
         ShapeSpec::Parallelogram { e1, e2, .. } => DVec3::from(e1).cross(e2.into()).length(),
-        ShapeSpec::Triangle { vertices: [a, b, c] } => {
-            0.5 * (DVec3::from(b) - DVec3::from(a)).cross(DVec3::from(c) - DVec3::from(a)).length()
+        ShapeSpec::Triangle {
+            vertices: [a, b, c],
+        } => {
+            0.5 * (DVec3::from(b) - DVec3::from(a))
+                .cross(DVec3::from(c) - DVec3::from(a))
+                .length()
         }
     }
 }
 
 fn exportable() -> Vec<SceneSpec> {
     vec![
-        SceneSpec::FurnaceSphere(FurnaceSphereSpec { radius: 1.7, le: 1.0, albedo: 0.5 }),
+        SceneSpec::FurnaceSphere(FurnaceSphereSpec {
+            radius: 1.7,
+            le: 1.0,
+            albedo: 0.5,
+        }),
         SceneSpec::FurnaceBox(FurnaceBoxSpec::default()),
         SceneSpec::PlaneUnderDisk(PlaneUnderDiskSpec::default()),
         SceneSpec::PlaneUnderRectangle(PlaneUnderRectangleSpec::default()),
@@ -72,17 +103,36 @@ fn lowered_scenes_are_the_built_scenes() {
         let lowered = lower_scene(&spec).unwrap();
         let prims = built.scene.primitives();
         assert_eq!(lowered.primitives.len(), prims.len(), "{}", spec.name());
-        assert_eq!(lowered.lights.len(), built.scene.delta_lights().len(), "{}", spec.name());
+        assert_eq!(
+            lowered.lights.len(),
+            built.scene.delta_lights().len(),
+            "{}",
+            spec.name()
+        );
         for (i, (low, p)) in lowered.primitives.iter().zip(prims).enumerate() {
             let at = format!("{} primitive {i}", spec.name());
-            assert!((area(&low.shape) - p.shape.area()).abs() <= 1e-12 * p.shape.area(), "{at}: area");
+            assert!(
+                (area(&low.shape) - p.shape.area()).abs() <= 1e-12 * p.shape.area(),
+                "{at}: area"
+            );
             let le = low.emission.unwrap_or(0.0);
-            assert!((PI * le * area(&low.shape) - p.power()).abs() <= 1e-12 * p.power().max(1.0), "{at}: power");
+            assert!(
+                (PI * le * area(&low.shape) - p.power()).abs() <= 1e-12 * p.power().max(1.0),
+                "{at}: power"
+            );
             for (x, n) in points(&low.shape) {
                 let q = p.shape.project(x);
                 let scale = 1.0 + x.length();
-                assert!((q.point - x).length() <= 1e-9 * scale, "{at}: {x} is not on the built shape (nearest {})", q.point);
-                assert!((q.normal - n).length() <= 1e-9, "{at}: normal {n} at {x}, built {}", q.normal);
+                assert!(
+                    (q.point - x).length() <= 1e-9 * scale,
+                    "{at}: {x} is not on the built shape (nearest {})",
+                    q.point
+                );
+                assert!(
+                    (q.normal - n).length() <= 1e-9,
+                    "{at}: normal {n} at {x}, built {}",
+                    q.normal
+                );
             }
         }
     }
@@ -96,8 +146,15 @@ fn what_does_not_map_is_refused_with_its_reason() {
     assert!(zones.0.contains("zones"), "{zones}");
     let lobe = SceneSpec::Primitives(crate::suite::CustomScene {
         primitives: vec![PrimitiveSpec {
-            shape: ShapeSpec::Sphere { center: [0.0; 3], radius: 1.0, inward: true },
-            material: MaterialSpec::OutgoingLobe { albedo: 0.5, exponent: 2.0 },
+            shape: ShapeSpec::Sphere {
+                center: [0.0; 3],
+                radius: 1.0,
+                inward: true,
+            },
+            material: MaterialSpec::OutgoingLobe {
+                albedo: 0.5,
+                exponent: 2.0,
+            },
             emission: Some(1.0),
         }],
         ..Default::default()
@@ -107,7 +164,13 @@ fn what_does_not_map_is_refused_with_its_reason() {
 
 #[test]
 fn frames_are_orthonormal_and_right_handed() {
-    for n in [DVec3::Z, -DVec3::Z, DVec3::X, DVec3::new(0.3, -0.8, 0.52).normalize(), DVec3::new(1e-9, 0.0, -1.0).normalize()] {
+    for n in [
+        DVec3::Z,
+        -DVec3::Z,
+        DVec3::X,
+        DVec3::new(0.3, -0.8, 0.52).normalize(),
+        DVec3::new(1e-9, 0.0, -1.0).normalize(),
+    ] {
         let (t, b, m) = frame(n);
         assert!((t.length() - 1.0).abs() < 1e-12 && (b.length() - 1.0).abs() < 1e-12);
         assert!(t.dot(b).abs() < 1e-12 && t.dot(n).abs() < 1e-12 && b.dot(n).abs() < 1e-12);
