@@ -152,6 +152,10 @@ pub fn external(args: ExternalArgs) -> ExitCode {
         Err(e) => return bad_input(e),
     };
     let mut report = Report::new(&suite, &run);
-    report.renderer = Some(renderer.version());
+    report.renderer = Some(format!(
+        "{}; one sample is one chunk of {} samples per pixel",
+        renderer.version(),
+        args.spp
+    ));
     finish(&report, &folder, args.inconclusive)
 }

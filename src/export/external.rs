@@ -414,10 +414,12 @@ pub fn run_external(
                     continue;
                 }
                 let entry = entry.expect("applicable jobs are exported");
-                let file = options.work_dir.join(match (options.format, options.dictionary) {
-                    (Format::Mitsuba3, true) => &entry.files[1],
-                    _ => &entry.files[0],
-                });
+                let file = options
+                    .work_dir
+                    .join(match (options.format, options.dictionary) {
+                        (Format::Mitsuba3, true) => &entry.files[1],
+                        _ => &entry.files[0],
+                    });
                 renderer.load(&file, &integrator.mitsuba(), entry.measurements)?;
                 let plan = JobPlan::new(job.seed, job.replicas, job.budget.cap(), Some(1));
                 observer.job_started(&job_name, plan.cap());

@@ -161,10 +161,12 @@ pub fn lower_scene(spec: &SceneSpec) -> Result<Lowered, Unsupported> {
     for p in &primitives {
         match p.material {
             MaterialSpec::Black | MaterialSpec::Lambertian { .. } => {}
-            _ => return unsupported(format!(
+            _ => {
+                return unsupported(format!(
                 "material {:?}: only `black` and `lambertian` map to the renderers' diffuse BSDF",
                 p.material
-            )),
+            ))
+            }
         }
     }
     if lights.iter().any(|l| matches!(l, LightSpec::Beam { .. })) {

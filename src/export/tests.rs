@@ -185,3 +185,27 @@ fn pbrt_fov_spans_the_shorter_axis() {
     let f = pbrt_fov(90.0, 4, 2); // tan(45°) · 2/4 = 0.5 across the height
     assert!((f - 2.0 * 0.5f64.atan().to_degrees()).abs() < 1e-12);
 }
+
+#[test]
+fn a_radiance_meter_on_a_surface_starts_off_it() {
+    use super::model::{lower_sensor, Meter, HOST_OFFSET};
+    use crate::suite::ResolvedSuite;
+    let text = r#"{"name": "m", "seed": 1, "cases": [
+      {"name": "plane", "scene": {"plane_under_disk": {}},
+       "sensors": [{"radiance_meter": {"position": [0.1, 0.2, 0.3], "direction": [0, 0, 2], "on_primitive": 0}}],
+       "estimators": ["path_nee"], "budget": {"samples": 1000}, "alpha": 1e-4}]}"#;
+    let suite = ResolvedSuite::from_text(text.into(), std::path::Path::new("m.json")).unwrap();
+    let plane = &suite.cases[0];
+    let lowered = lower_scene(&plane.spec.scene).unwrap();
+    match lower_sensor(plane, 0, &lowered).unwrap() {
+        Meter::Radiance { origin, direction } => {
+            assert_eq!(direction, DVec3::Z);
+            // On the plane at (0.1, 0.2, 0), moved up by 1e-5 of the plane's size 20.
+            assert!(
+                (origin - DVec3::new(0.1, 0.2, HOST_OFFSET * 20.0)).length() < 1e-12,
+                "{origin}"
+            );
+        }
+        m => panic!("{m:?}"),
+    }
+}
