@@ -60,6 +60,68 @@ const CAMERA_VERDICTS: &[(&str, usize, &str, &str, &str)] = &[(
     "the rows differ by 10%: a flipped image would fail",
 )];
 
+/// The LLVM variant at 16 384 samples per pixel a chunk (a JIT render call costs ≈ 3 ms of
+/// tracing, so small chunks would spend the budget on calls; float32 accumulation stays
+/// unbiased there, its rounding errors of random sign adding to ≈ λ√k·2⁻²⁴ ≈ 4e-5 with
+/// λ = 5, Higham & Mary, SIAM J. Sci. Comput. 41(5), 2019). Its sphere bias is smaller
+/// (+0.1%); `a|b`: either, for a bias at the edge of the budget's resolution.
+const LLVM_VERDICTS: &[(&str, usize, &str, &str, &str)] = &[
+    (
+        "furnace sphere",
+        0,
+        "path",
+        "pass|fail",
+        "Mitsuba's sphere again, +0.04% here: at the edge of the resolution (8e-4)",
+    ),
+    (
+        "furnace sphere",
+        0,
+        "ptracer",
+        "not_applicable",
+        "no light path reaches a radiance meter",
+    ),
+    (
+        "furnace sphere",
+        1,
+        "path",
+        "fail",
+        "the sphere bias, +0.1%",
+    ),
+    (
+        "furnace sphere",
+        1,
+        "ptracer",
+        "fail",
+        "irradiancemeter::sample_direction: ×8.4",
+    ),
+    (
+        "furnace sphere",
+        2,
+        "path",
+        "fail",
+        "the sphere bias, +0.1%",
+    ),
+    ("furnace sphere", 2, "ptracer", "pass", ""),
+    ("plane under a disk light", 0, "path", "pass", ""),
+    (
+        "plane under a disk light",
+        0,
+        "ptracer",
+        "not_applicable",
+        "no light path reaches a radiance meter",
+    ),
+    ("plane under a disk light", 1, "path", "pass", ""),
+    (
+        "plane under a disk light",
+        1,
+        "ptracer",
+        "fail",
+        "irradiancemeter::sample_direction: ×7.7",
+    ),
+    ("plane under a disk light", 2, "path", "pass", ""),
+    ("plane under a disk light", 2, "ptracer", "pass", ""),
+];
+
 /// Runs `furnace external` and returns its report and exit status.
 fn external(suite: &str, out: &Path, args: &[&str]) -> (Value, i32) {
     let status = Command::new(env!("CARGO_BIN_EXE_furnace"))
@@ -117,7 +179,7 @@ fn check(report: &Value, expected: &[(&str, usize, &str, &str, &str)]) {
             .iter()
             .find(|e| e.0 == case && e.1 == k && e.2 == integrator)
         {
-            Some(e) if e.3 == verdict => {}
+            Some(e) if e.3.split('|').any(|v| v == verdict) => {}
             Some(e) => wrong.push(format!(
                 "{case} / sensor {k} / {integrator}: {verdict}, recorded {} ({}); reason: {}",
                 e.3, e.4, c["reason"]
@@ -167,13 +229,15 @@ fn mitsuba_llvm_ad_rgb_path_and_ptracer_on_the_exported_scenes() {
         &[
             "--variant",
             "llvm_ad_rgb",
+            "--spp",
+            "16384",
             "--integrator",
             "path",
             "--integrator",
             "ptracer",
         ],
     );
-    check(&report, SCALAR_VERDICTS);
+    check(&report, LLVM_VERDICTS);
 }
 
 /// The XML file and the Python dictionary of every exported scene are one scene: at the
