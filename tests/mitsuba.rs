@@ -57,7 +57,7 @@ const CAMERA_VERDICTS: &[(&str, usize, &str, &str, &str)] = &[(
     0,
     "path",
     "pass",
-    "the rows differ by 10%: a flipped image would fail",
+    "rows and columns differ by ≈ 10%: a flipped or mirrored image would fail",
 )];
 
 /// The LLVM variant at 16 384 samples per pixel a chunk (a JIT render call costs ≈ 3 ms of
