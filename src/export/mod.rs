@@ -2,7 +2,8 @@
 //! Mitsuba 3's and pbrt-v4's own formats with their expected values and a manifest
 //! (`manifest`), and another renderer run on them in independent chunks whose means are
 //! judged by the gate like furnace's own estimators (`external`, over a renderer process
-//! from `renderer`). What a format cannot say is reported per case with the reason.
+//! from `renderer` whose chunks `source` hands to the study engine). What a format
+//! cannot say is reported per case with the reason.
 //!
 //! Sits on [`crate::suite`] (it reads resolved suites), beside [`crate::report`], below
 //! [`crate::cli`].
@@ -13,6 +14,7 @@ mod mitsuba;
 mod model;
 mod pbrt;
 mod renderer;
+mod source;
 
 pub use external::{run_external, ExternalError, ExternalOptions, Integrator};
 pub use manifest::{export_suite, Entry, Export, Format, Manifest, Skipped};
