@@ -74,6 +74,7 @@ pub use rand_pcg::Pcg64 as Generator;
 pub mod cli;
 pub mod components;
 pub mod estimators;
+pub mod export;
 pub mod gate;
 pub mod operators;
 pub mod report;
