@@ -508,38 +508,31 @@ fn unjudged_values(
                 CannotJudge::TooFewSamples { .. } | CannotJudge::FewContributions { .. }
             )
         );
-        if let Some(reason) = out_of_reach(acc, expected[i]).filter(|_| !few) {
-            let reason = if out.len() < REASONS_KEPT {
-                reason
-            } else {
-                String::new()
+        // A sample that never reached the expected value is unusable whatever its shape.
+        let entry = if let Some(reason) = out_of_reach(acc, expected[i]).filter(|_| !few) {
+            Some((reason, None, true, false))
+        } else {
+            let unjudged = match judged {
+                Judgeable::CannotJudge(
+                    why @ (CannotJudge::Skewed { .. } | CannotJudge::FewContributions { .. }),
+                ) => Some((why.to_string(), Some(side))),
+                Judgeable::CannotJudge(why) => Some((why.to_string(), None)),
+                _ => tail_of(i).map(|r| (r.clone(), None)),
             };
-            out.push(Unjudged {
-                index: i,
-                reason,
-                skew_sign: None,
-                unusable: true,
-                founded: false,
-            });
-            continue;
-        }
-        let unjudged = match judged {
-            Judgeable::CannotJudge(
-                why @ (CannotJudge::Skewed { .. } | CannotJudge::FewContributions { .. }),
-            ) => Some((why.to_string(), Some(side))),
-            Judgeable::CannotJudge(why) => Some((why.to_string(), None)),
-            _ => tail_of(i).map(|r| (r.clone(), None)),
+            // A heavy tail adds its diagnosis; the side of the skewness stays the light one
+            // (see [`Unjudged::rejection_stands`]).
+            let unjudged = match (unjudged, tail_of(i)) {
+                (Some((reason, Some(s))), Some(tail)) => {
+                    Some((format!("{reason}; {tail}"), Some(s)))
+                }
+                (Some((reason, None)), Some(_)) if tail_of(i).is_some_and(|t| t == &reason) => {
+                    Some((reason, Some(side)))
+                }
+                (u, _) => u,
+            };
+            unjudged.map(|(reason, sign)| (reason, sign, unusable, variance_founded(acc)))
         };
-        // A heavy tail adds its diagnosis; the side of the skewness stays the light one
-        // (see [`Unjudged::rejection_stands`]).
-        let unjudged = match (unjudged, tail_of(i)) {
-            (Some((reason, Some(s))), Some(tail)) => Some((format!("{reason}; {tail}"), Some(s))),
-            (Some((reason, None)), Some(_)) if tail_of(i).is_some_and(|t| t == &reason) => {
-                Some((reason, Some(side)))
-            }
-            (u, _) => u,
-        };
-        if let Some((reason, skew_sign)) = unjudged {
+        if let Some((reason, skew_sign, unusable, founded)) = entry {
             // Reasons in words for the first few (a camera may have a million values).
             let reason = if out.len() < REASONS_KEPT {
                 reason
@@ -551,7 +544,7 @@ fn unjudged_values(
                 reason,
                 skew_sign,
                 unusable,
-                founded: variance_founded(acc),
+                founded,
             });
         }
     }
