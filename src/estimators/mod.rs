@@ -31,7 +31,7 @@ pub use estimate::{
 pub use estimator::{path_rng, Applicability, Estimator, MeasurementEstimator, PerMeasurement};
 pub use lights::EmitterSampling::{self, ByArea, BySolidAngle};
 pub use mis::Heuristic;
-pub use options::Skips;
+pub use options::{Roulette, Skips, Survival, WalkOptions};
 pub use particle::ParticleTracer;
 pub use path::PathTracer;
 pub use planted::PlantedBug;

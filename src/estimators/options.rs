@@ -1,6 +1,8 @@
 //! What an estimator may skip because the scene does not need it, each switchable off
 //! (to show that the estimate does not change and to measure the speed-up).
 
+use super::roulette::{ConstantSurvival, RussianRoulette, ThroughputSurvival};
+use super::walk::Walk;
 use serde::Serialize;
 
 /// Work an estimator skips where the scene makes it pointless. All on by default.
@@ -35,4 +37,94 @@ impl Skips {
         dead_bounces: false,
         single_strategy_mis: false,
     };
+}
+
+/// Russian roulette as a suite sets it: off, or from a bounce on with a survival rule
+/// (see [`super::roulette`]).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Deserialize, Serialize, schemars::JsonSchema)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum Roulette {
+    /// No roulette: paths end at a depth limit, by absorption, or by escaping (a closed
+    /// scene then needs `max_depth`).
+    Off,
+    /// Roulette after bounces `start_depth, start_depth + 1, …` with `survival`.
+    On {
+        #[serde(default = "default_start_depth")]
+        start_depth: usize,
+        #[serde(default)]
+        survival: Survival,
+    },
+}
+
+fn default_start_depth() -> usize {
+    3
+}
+
+/// A survival rule: `q = min(1, β)` (finite variance), or a constant `q ∈ (0, 1]` (whose
+/// variance is infinite in a furnace of albedo `ρ` when `q ≤ ρ²`).
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, serde::Deserialize, Serialize, schemars::JsonSchema,
+)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum Survival {
+    #[default]
+    Throughput,
+    Constant(f64),
+}
+
+impl Roulette {
+    /// The tracer's roulette (`None`: off).
+    pub fn build(&self) -> Option<RussianRoulette> {
+        match *self {
+            Roulette::Off => None,
+            Roulette::On {
+                start_depth,
+                survival: Survival::Throughput,
+            } => Some(RussianRoulette::new(start_depth, ThroughputSurvival)),
+            Roulette::On {
+                start_depth,
+                survival: Survival::Constant(q),
+            } => Some(RussianRoulette::new(start_depth, ConstantSurvival { q })),
+        }
+    }
+
+    /// The field out of range and why: a constant `q` outside (0, 1].
+    pub fn check(&self) -> Result<(), (&'static str, String)> {
+        match *self {
+            Roulette::On {
+                survival: Survival::Constant(q),
+                ..
+            } if !(q > 0.0 && q <= 1.0) => {
+                Err(("on", format!("survival constant {q} is outside (0, 1]")))
+            }
+            _ => Ok(()),
+        }
+    }
+}
+
+/// How a suite configures a tracer's walk: roulette, a depth limit, depth-resolved
+/// bounce terms. `None`/`false`: the tracer's own.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct WalkOptions {
+    pub roulette: Option<Roulette>,
+    pub max_depth: Option<usize>,
+    pub depth_resolved: bool,
+}
+
+impl WalkOptions {
+    /// Whether the options change nothing.
+    pub fn is_default(&self) -> bool {
+        *self == Self::default()
+    }
+
+    /// Applies the options to `walk`.
+    pub fn apply(&self, walk: &mut Walk) {
+        if let Some(r) = &self.roulette {
+            walk.roulette = r.build();
+        }
+        if let Some(k) = self.max_depth {
+            walk.max_depth = Some(k);
+            walk.depth_resolved = self.depth_resolved;
+        }
+    }
 }

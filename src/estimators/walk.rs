@@ -158,6 +158,11 @@ macro_rules! walk_builders {
                 self.walk.skips = skips;
                 self
             }
+            /// The suite's options for the walk (see [`$crate::estimators::WalkOptions`]).
+            pub fn with_options(mut self, options: &$crate::estimators::WalkOptions) -> Self {
+                options.apply(&mut self.walk);
+                self
+            }
         }
     };
 }

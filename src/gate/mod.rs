@@ -28,7 +28,7 @@ pub use builder::Gate;
 pub use compare::{compare_estimators, compare_with_plans, Comparison};
 pub use family::{apply_family, FamilyStatement, RunCorrection, RunFamily};
 pub use judge::{judge, power_statement, robust_t, PowerStatement, Sensitivity, Unjudged};
-pub use outcome::{CaseOutcome, JobLabels, MeasurementOutcome, SLOPE_LEVEL};
+pub use outcome::{CaseOutcome, JobLabels, MeasurementOutcome, TailShape, SLOPE_LEVEL};
 pub use plan::{plan_comparison, plan_for_bias, ComparisonPlan, GatePlan};
 
 use crate::estimators::{Applicability, Estimate, EstimateError, Estimator};

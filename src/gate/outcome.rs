@@ -101,6 +101,18 @@ pub struct CaseOutcome {
     pub values: Vec<MeasurementOutcome>,
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub diagnostics: Vec<String>,
+    /// The tail diagnostic of `measurement`'s largest samples: the generalized Pareto
+    /// shape `k̂` (`> 1/2`: the variance is likely infinite) with its standard error;
+    /// `None` where no tail was fitted (too few samples, a bounded or exact estimator).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tail: Option<TailShape>,
+}
+
+/// A tail's generalized Pareto shape `k̂` and its asymptotic standard error.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct TailShape {
+    pub k: f64,
+    pub std_error: f64,
 }
 
 impl CaseOutcome {
@@ -149,6 +161,7 @@ impl CaseOutcome {
             curve: Vec::new(),
             values: Vec::new(),
             diagnostics: Vec::new(),
+            tail: None,
         }
     }
 
@@ -193,6 +206,8 @@ impl CaseOutcome {
         let t = pooled.seconds / samples.max(1) as f64;
         out.time_per_sample = Some(t);
         let est_clean = est.non_finite() == 0 && est.misplaced == 0;
+        // One sketch per value, or one over all values of a sensor of many.
+        let (tails, per_value) = (est.tails.clone(), est.tails.len() == est.values.len());
         match judge(est, job.expected, job.alpha, sensitivity) {
             Ok(g) => {
                 out.verdict = g.verdict;
@@ -246,6 +261,18 @@ impl CaseOutcome {
             out.variance = variance.is_finite().then_some(variance);
             out.efficiency = efficiency(variance, t).ok();
         }
+        let sketch = if per_value {
+            tails.get(out.measurement)
+        } else {
+            tails.first()
+        };
+        out.tail = sketch
+            .and_then(|t| t.tail_fit().ok())
+            .filter(|f| f.k.is_finite())
+            .map(|f| TailShape {
+                k: f.k,
+                std_error: f.std_error,
+            });
         out.curve = sampled.curve.clone();
         let (n, rmse): (Vec<f64>, Vec<f64>) = out
             .curve

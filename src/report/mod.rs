@@ -9,11 +9,15 @@ mod folder_tests;
 mod format;
 mod markdown;
 mod plots;
+mod stress;
+mod stress_plots;
 mod summary;
 
 pub use folder::{committing, write_atomically, OutputError, OutputFolder};
 pub use format::{fmt_number, fmt_seconds};
 pub use plots::{error_plot, Against};
+pub use stress::{BreakReason, BreakingPoint, StressPoint, SweepSeries, SweepStudy};
+pub use stress_plots::{stress_plot, StressAxis};
 
 use crate::gate::Verdict;
 use crate::gate::{CaseOutcome, FamilyStatement};
@@ -51,6 +55,9 @@ pub struct Report {
     pub cases: Vec<CaseOutcome>,
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub not_run: Vec<String>,
+    /// The suite's sweeps read back in order, with their breaking points (`stress.md`).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub sweeps: Vec<SweepStudy>,
 }
 
 impl Report {
@@ -80,6 +87,7 @@ impl Report {
             family: run.family.clone(),
             cases: run.outcomes.clone(),
             not_run: run.not_run.clone(),
+            sweeps: stress::studies(suite, &run.outcomes),
         }
     }
 
@@ -122,11 +130,16 @@ impl Report {
             let sensor_kind = outcomes.first().map_or("", |o| o.sensor.as_str());
             let stem = format!("{:02}-{}-{sensor_kind}{sensor}", g + 1, slug(case));
             let mut names = Vec::new();
+            // A sweep's cases are plotted against the swept value instead (`stress.md`).
+            let swept = self.sweeps.iter().any(|s| s.cases.contains(case));
             for (against, suffix, what) in [
                 (Against::Samples, "rmse", "error against samples"),
                 (Against::Seconds, "time", "error against time"),
             ] {
                 let title = format!("{case} · {sensor_kind}[{sensor}] · {what}");
+                if swept {
+                    continue;
+                }
                 if let Some(svg) = error_plot(&title, &outcomes, against) {
                     let name = format!("{stem}.{suffix}.svg");
                     files.push((name.clone(), svg.into_bytes()));
@@ -135,11 +148,45 @@ impl Report {
             }
             plot_files.push(((case.clone(), *sensor), names));
         }
+        if !self.sweeps.is_empty() {
+            files.extend(self.stress_files());
+        }
         let json = serde_json::to_vec_pretty(self).map_err(std::io::Error::other)?;
         files.push(("report.json".into(), json));
         let md = markdown::render(self, &plot_files);
         files.push(("report.md".into(), md.into_bytes()));
         Ok(files)
+    }
+
+    /// `stress.md` and each sweep's plots (relative bias and tail index, per sensor).
+    fn stress_files(&self) -> Vec<(String, Vec<u8>)> {
+        let mut files = Vec::new();
+        let mut names = Vec::new();
+        for (i, st) in self.sweeps.iter().enumerate() {
+            let mut sensors: Vec<usize> = st.series.iter().map(|s| s.sensor_index).collect();
+            sensors.sort_unstable();
+            sensors.dedup();
+            let mut mine = Vec::new();
+            for sensor in sensors {
+                for (axis, suffix) in [(StressAxis::Bias, "bias"), (StressAxis::Tail, "tail")] {
+                    if let Some(svg) = stress_plot(st, sensor, axis) {
+                        let name = format!(
+                            "stress-{:02}-{}-{sensor}.{suffix}.svg",
+                            i + 1,
+                            slug(&st.name)
+                        );
+                        files.push((name.clone(), svg.into_bytes()));
+                        mine.push(name);
+                    }
+                }
+            }
+            names.push(mine);
+        }
+        files.push((
+            "stress.md".into(),
+            stress::markdown(&self.sweeps, &names).into_bytes(),
+        ));
+        files
     }
 
     /// Writes `report.json`, `report.md` and the plots into the claimed `folder` in one

@@ -131,6 +131,16 @@ impl Scene {
         Some((SurfacePoint::from_shape(p, PrimitiveId(k)), 1.0 / total))
     }
 
+    /// The same scene with every primitive's shape replaced by `f` of it (a twin of the
+    /// same area: materials, emitters, lights and features are kept).
+    pub fn map_shapes(&self, f: impl Fn(&Arc<dyn Shape>) -> Arc<dyn Shape>) -> Scene {
+        let mut out = self.clone();
+        for p in &mut out.primitives {
+            p.shape = f(&p.shape);
+        }
+        out
+    }
+
     /// The first hit with `t ∈ (0, t_max)` over all primitives.
     pub fn intersect(&self, ray: &Ray, t_max: f64) -> Option<Hit> {
         let mut best: Option<Hit> = None;

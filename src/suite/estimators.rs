@@ -3,7 +3,9 @@
 //! is what its estimator says ([`Estimator::planted`]), not its name; the planted rows
 //! are named `planted_…` for the reader.
 
-use crate::estimators::{planted, BySolidAngle, Estimator, ParticleTracer, PathTracer, PlantedBug};
+use crate::estimators::{
+    planted, BySolidAngle, Estimator, ParticleTracer, PathTracer, PlantedBug, WalkOptions,
+};
 use schemars::{JsonSchema, Schema, SchemaGenerator};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use std::borrow::Cow;
@@ -14,11 +16,23 @@ pub struct EstimatorEntry {
     pub name: &'static str,
     pub summary: &'static str,
     build: fn() -> Box<dyn Estimator>,
+    /// The estimator with a suite's walk options; `None` for a row that takes none (a
+    /// planted bug is the bug it is).
+    tuned: Option<fn(&WalkOptions) -> Box<dyn Estimator>>,
 }
 
 impl EstimatorEntry {
     pub fn build(&self) -> Box<dyn Estimator> {
         (self.build)()
+    }
+    /// The estimator with `options` (roulette, depth limit, bounce terms); `None` when
+    /// the options change something and this row takes none.
+    pub fn build_with(&self, options: &WalkOptions) -> Option<Box<dyn Estimator>> {
+        match (options.is_default(), self.tuned) {
+            (true, _) => Some(self.build()),
+            (false, Some(tuned)) => Some(tuned(options)),
+            (false, None) => None,
+        }
     }
     /// The bug planted in this row's estimator, if it is deliberately wrong.
     pub fn planted_bug(&self) -> Option<PlantedBug> {
@@ -36,6 +50,19 @@ macro_rules! row {
             name: $name,
             summary: $summary,
             build: || Box::new($build),
+            tuned: Some(|o| Box::new(($build).with_options(o))),
+        }
+    };
+}
+
+/// A row whose estimator takes no walk options (a planted bug).
+macro_rules! fixed {
+    ($name:literal, $summary:literal, $build:expr) => {
+        EstimatorEntry {
+            name: $name,
+            summary: $summary,
+            build: || Box::new($build),
+            tuned: None,
         }
     };
 }
@@ -102,57 +129,57 @@ pub static ESTIMATORS: &[EstimatorEntry] = &[
         "path tracing, BSDF sampling, at most 3 bounces: estimates Σ_{k≤3} Tᵏ Le",
         PathTracer::bsdf().with_max_depth(Some(3))
     ),
-    row!(
+    fixed!(
         "planted_missing_cosine",
         "PLANTED BUG: path_nee without the receiver's |cos θ| in light connections",
         planted::MissingCosine::new()
     ),
-    row!(
+    fixed!(
         "planted_pdf_off_by_factor",
         "PLANTED BUG: path_bsdf dividing by twice each direction's pdf",
         planted::PdfOffByFactor::new()
     ),
-    row!(
+    fixed!(
         "planted_roulette_not_divided",
         "PLANTED BUG: path_bsdf whose Russian-roulette survivors are not divided by q",
         planted::RouletteNotDivided::new()
     ),
-    row!(
+    fixed!(
         "planted_mis_weights_not_summing_to_one",
         "PLANTED BUG: path_mis_balance with power weights for light samples, balance for BSDF samples",
         planted::MisWeightsNotSummingToOne::new()
     ),
-    row!(
+    fixed!(
         "planted_emission_counted_twice",
         "PLANTED BUG: path_nee also adding the emission its BSDF samples hit",
         planted::EmissionCountedTwice::new()
     ),
-    row!(
+    fixed!(
         "planted_forward_bsdf_in_adjoint",
         "PLANTED BUG: particle_connect using f_s where K* needs f_s* (wrong only for non-reciprocal BSDFs)",
         planted::ForwardBsdfInAdjoint::new()
     ),
-    row!(
+    fixed!(
         "planted_depth_off_by_one",
         "PLANTED BUG: path_bsdf limited to 3 bounces that allows a 4th (the base itself is biased against the full closed form)",
         planted::DepthOffByOne::new()
     ),
-    row!(
+    fixed!(
         "planted_eta_squared_missing_in_adjoint",
         "PLANTED BUG: particle_connect refracting with the forward BSDF's mass (η_g/η_d)²(1 − F), without the factor that makes f_s* of f_s (shows inside a dielectric)",
         planted::EtaSquaredMissingInAdjoint::new()
     ),
-    row!(
+    fixed!(
         "planted_eta_squared_in_both_modes",
         "PLANTED BUG: particle_connect carrying the radiance factor (η_t/η_i)² across a dielectric (shows inside a dielectric)",
         planted::EtaSquaredInBothModes::new()
     ),
-    row!(
+    fixed!(
         "planted_fresnel_cosine_wrong_side",
         "PLANTED BUG: particle_connect with a dielectric's Fresnel reflectance evaluated with the cosine on the wrong side (index ratio not flipped on the back side)",
         planted::FresnelCosineWrongSide::new()
     ),
-    row!(
+    fixed!(
         "planted_tir_as_absorption",
         "PLANTED BUG: path_bsdf ending the path where a dielectric reflects totally (invisible in a sphere: TIR there only on trapped chords)",
         planted::TirAsAbsorption::new()

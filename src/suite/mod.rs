@@ -20,6 +20,7 @@ mod scenes;
 mod sensors;
 mod shard;
 mod spec;
+mod sweep;
 
 pub use error::{FieldError, SuiteError};
 pub use estimators::{EstimatorEntry, EstimatorName, ESTIMATORS};
@@ -44,7 +45,8 @@ pub use shard::{
     fnv1a_hex, merge_named_shards, merge_shards, run_shard, MergeError, ShardFile, ShardJob,
     MAX_SHARD_BYTES, SHARD_FORMAT,
 };
-pub use spec::{Budget, Case, Expected, GivenValues, Suite};
+pub use spec::{Budget, Case, Expected, GivenValues, Precision, Suite, MAX_CASE_DEPTH};
+pub use sweep::{Sweep, SweepHow, SweepPoint, SweepValues, Vary, MAX_SWEEP_VALUES};
 
 /// The JSON Schema of a suite file, generated from [`Suite`].
 pub fn schema() -> schemars::Schema {

@@ -4,9 +4,10 @@
 
 use super::error::{FieldError, SuiteError};
 use super::locate::{JsonPath, Locator};
-use super::spec::{located, Budget, Case, Expected, Suite};
-use crate::estimators::Estimator;
-use crate::scene::named::Truncated;
+use super::spec::{located, Budget, Case, Expected, Precision, Suite};
+use crate::estimators::{Estimator, WalkOptions};
+use crate::scene::named::{AnalyticScene, BounceTerm, Truncated};
+use crate::scene::shape::SinglePrecision;
 use crate::scene::Scene;
 use crate::sensors::Sensor;
 use std::path::{Path, PathBuf};
@@ -71,10 +72,14 @@ impl ResolvedSuite {
     pub fn from_text(text: String, path: &Path) -> Result<Self, SuiteError> {
         let suite = Suite::parse(&text, path)?;
         let cases = suite
-            .cases
-            .iter()
+            .every_case()
+            .into_iter()
             .enumerate()
-            .map(|(i, c)| resolve_case(i, c).map_err(|e| located(path, &Locator::new(&text), e)))
+            .map(|(i, (c, at))| {
+                resolve_case(i, c, at)
+                    .map_err(|e| suite.at_sweep_value(i, e))
+                    .map_err(|e| located(path, &Locator::new(&text), e))
+            })
             .collect::<Result<Vec<_>, _>>()?;
         Ok(Self {
             file: path.to_owned(),
@@ -95,10 +100,9 @@ impl ResolvedCase {
     }
 }
 
-fn resolve_case(index: usize, case: &Case) -> Result<ResolvedCase, FieldError> {
-    let at = JsonPath::root().key("cases").index(index);
+fn resolve_case(index: usize, case: &Case, at: JsonPath) -> Result<ResolvedCase, FieldError> {
     let scene_at = at.key("scene").key(case.scene.name());
-    let built = case
+    let mut built = case
         .scene
         .recipe()
         .build()
@@ -151,10 +155,54 @@ fn resolve_case(index: usize, case: &Case) -> Result<ResolvedCase, FieldError> {
             source,
         });
     }
+    // An f32 twin runs on shapes of its own: the sensors' closed forms were taken on the
+    // f64 scene above, and the sensors are built again on the twin, where they run.
+    if case.precision == Precision::F32 {
+        built.scene = built.scene.map_shapes(SinglePrecision::wrap);
+        for (i, (spec, s)) in case.sensors.iter().zip(&mut sensors).enumerate() {
+            let fail = |m: String| FieldError::new(at.key("sensors").index(i).key(spec.name()), m);
+            let b = spec
+                .recipe()
+                .build(&built.scene)
+                .map_err(|e| fail(e.to_string()))?;
+            b.sensor
+                .validate(&built.scene)
+                .map_err(|e| fail(e.to_string()))?;
+            s.sensor = b.sensor;
+        }
+    }
+    let options = WalkOptions {
+        roulette: case.roulette,
+        max_depth: case.max_depth,
+        depth_resolved: case.depth_resolved,
+    };
     let mut estimators = Vec::new();
     for (j, n) in case.estimators.iter().enumerate() {
-        let estimator = n.entry().build();
+        let estimator = n.entry().build_with(&options).ok_or_else(|| {
+            FieldError::new(
+                at.key("estimators").index(j),
+                format!(
+                    "`{}` takes no roulette or depth options (it is a planted bug as it stands): run it in a case without them",
+                    n.as_str()
+                ),
+            )
+        })?;
         let expected = match (estimator.max_depth(), &case.expected, &built.analytic) {
+            (Some(k), Expected::ClosedForm, Some(a)) if estimator.terms() == k + 1 => sensors
+                .iter()
+                .enumerate()
+                .map(|(i, s)| {
+                    bounce_terms(a.as_ref(), s, k).map(Some).map_err(|e| {
+                        FieldError::new(
+                            at.key("depth_resolved"),
+                            format!(
+                                "the bounce terms Tᵏ Le, k = 0..={k}, of scene `{}` are not known for sensor {i} ({e}): give the expected values",
+                                case.scene.name()
+                            ),
+                        )
+                    })
+                })
+                .collect::<Result<Vec<_>, FieldError>>()?,
             (Some(k), Expected::ClosedForm, Some(a)) if estimator.terms() == 1 => {
                 let truncated = Truncated {
                     scene: a.as_ref(),
@@ -200,6 +248,34 @@ fn resolve_case(index: usize, case: &Case) -> Result<ResolvedCase, FieldError> {
         sensors,
         estimators,
     })
+}
+
+/// The closed forms of a depth-resolved estimator on `sensor`: each measurement's bounce
+/// terms `k = 0..=max_bounce`, measurement-major (as in `Estimate::values`).
+fn bounce_terms(
+    analytic: &dyn AnalyticScene,
+    sensor: &ResolvedSensor,
+    max_bounce: usize,
+) -> Result<(Vec<f64>, String), String> {
+    let per_term = (0..=max_bounce)
+        .map(|bounce| {
+            sensor
+                .sensor
+                .closed_form(&BounceTerm {
+                    scene: analytic,
+                    bounce,
+                })
+                .map_err(|e| e.to_string())
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let m = sensor.sensor.measurements();
+    let values = (0..m)
+        .flat_map(|j| per_term.iter().map(move |t| t[j]))
+        .collect();
+    Ok((
+        values,
+        format!("closed form of each bounce term Tᵏ Le, k = 0..={max_bounce}"),
+    ))
 }
 
 impl std::fmt::Debug for ResolvedSuite {

@@ -5,6 +5,8 @@ use super::estimators::EstimatorName;
 use super::locate::{bytes_text, read_limited, too_deep, too_many_values, JsonPath, Locator};
 use super::scenes::SceneSpec;
 use super::sensors::SensorSpec;
+use super::sweep::{Sweep, SweepPoint};
+use crate::estimators::Roulette;
 use crate::gate::{RunFamily, Sensitivity};
 pub use crate::study::Budget;
 use schemars::JsonSchema;
@@ -30,7 +32,17 @@ pub struct Suite {
     /// job is tested at its case's α and the report states the run's rate `1 − Π(1 − αᵢ)`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub family: Option<RunFamily>,
+    /// Cases run as given. A suite may have none if it has sweeps.
+    #[serde(default)]
     pub cases: Vec<Case>,
+    /// Cases run at each of a list of values of a parameter (a stress study), expanded
+    /// into cases after `cases` when the file is read.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub sweeps: Vec<Sweep>,
+    /// The sweeps' cases, in order: filled when the file is read.
+    #[serde(skip)]
+    #[schemars(skip)]
+    pub points: Vec<SweepPoint>,
 }
 
 fn default_seed() -> u64 {
@@ -72,7 +84,43 @@ pub struct Case {
     /// inconclusive.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sensitivity: Option<Sensitivity>,
+    /// Russian roulette for every estimator of the case (by default each estimator's own:
+    /// from bounce 3 with `q = min(1, β)`); `"off"`, or when and how paths survive.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub roulette: Option<Roulette>,
+    /// Every estimator of the case stops after this many bounces, in [0, 64]; it then
+    /// estimates the truncated sum `Σₖ₌₀ᴷ Tᵏ Le`, whose closed form is the scene's bounce
+    /// terms.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_depth: Option<usize>,
+    /// With `max_depth` K: report each bounce term `Tᵏ Le`, `k = 0..=K`, on its own,
+    /// each judged against its closed form (the furnace's `ρᵏ Le`).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub depth_resolved: bool,
+    /// The arithmetic of the scene's ray intersections: `"f64"` (the default) or `"f32"`,
+    /// a twin of every shape whose rays, hits and offsets are rounded to single precision
+    /// (as in a renderer that stores geometry in `f32`).
+    #[serde(default, skip_serializing_if = "Precision::is_default")]
+    pub precision: Precision,
 }
+
+/// The floating-point type of a scene's geometry.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum Precision {
+    #[default]
+    F64,
+    F32,
+}
+
+impl Precision {
+    fn is_default(&self) -> bool {
+        *self == Precision::F64
+    }
+}
+
+/// The deepest depth limit a case may set.
+pub const MAX_CASE_DEPTH: usize = 64;
 
 impl Case {
     /// The bias a pass claims to catch: the case's, a bias budget's, or the default.
@@ -249,7 +297,7 @@ impl Suite {
                 message,
             });
         }
-        let suite: Suite = serde_json::from_str(text).map_err(|e| {
+        let mut suite: Suite = serde_json::from_str(text).map_err(|e| {
             let locator = Locator::new(text);
             let (line, column) = (e.line(), e.column());
             let field = locator
@@ -264,7 +312,8 @@ impl Suite {
             }
         })?;
         suite
-            .check()
+            .expand()
+            .and_then(|()| suite.check())
             .and_then(|()| suite.check_limits())
             .map_err(|e| located(path, &Locator::new(text), e))?;
         Ok(suite)
@@ -273,7 +322,7 @@ impl Suite {
     /// Limits on the work set up before any sampling: a camera's pixels (each one a
     /// measurement with its closed form by quadrature, and a tally in every batch).
     fn check_limits(&self) -> Result<(), FieldError> {
-        for (i, case) in self.cases.iter().enumerate() {
+        for (case, at) in self.every_case() {
             for (j, sensor) in case.sensors.iter().enumerate() {
                 if let SensorSpec::PinholeSpec(p) = sensor {
                     let pixels = (p.width as u128) * (p.height as u128);
@@ -287,10 +336,7 @@ impl Suite {
                     };
                     if pixels > limit as u128 {
                         return Err(FieldError::new(
-                            JsonPath::root()
-                                .key("cases")
-                                .index(i)
-                                .key("sensors")
+                            at.key("sensors")
                                 .index(j)
                                 .key(sensor.name())
                                 .key("width"),
@@ -302,6 +348,60 @@ impl Suite {
                     }
                 }
             }
+        }
+        Ok(())
+    }
+
+    /// Every case to run, with the path that names it in errors: `cases` first, then
+    /// each sweep's cases in order (named by their sweep's `case`).
+    pub fn every_case(&self) -> Vec<(&Case, JsonPath)> {
+        let root = JsonPath::root();
+        let given = self
+            .cases
+            .iter()
+            .enumerate()
+            .map(|(i, c)| (c, root.key("cases").index(i)));
+        let swept = self
+            .points
+            .iter()
+            .map(|p| (&p.case, root.key("sweeps").index(p.sweep).key("case")));
+        given.chain(swept).collect()
+    }
+
+    /// The cases of sweep `sweep`, in order, with their index among [`Suite::every_case`].
+    pub fn sweep_points(&self, sweep: usize) -> Vec<(usize, &SweepPoint)> {
+        self.points
+            .iter()
+            .enumerate()
+            .filter(|(_, p)| p.sweep == sweep)
+            .map(|(i, p)| (self.cases.len() + i, p))
+            .collect()
+    }
+
+    /// `e`, found in case `index` of [`Suite::every_case`], with the swept value it was
+    /// found at when the case is a sweep's.
+    pub(crate) fn at_sweep_value(&self, index: usize, e: FieldError) -> FieldError {
+        match index
+            .checked_sub(self.cases.len())
+            .and_then(|k| self.points.get(k))
+        {
+            Some(p) => FieldError::new(
+                e.field,
+                format!(
+                    "at {} = {:e}: {}",
+                    self.sweeps[p.sweep].parameter, p.value, e.message
+                ),
+            ),
+            None => e,
+        }
+    }
+
+    fn expand(&mut self) -> Result<(), FieldError> {
+        let root = JsonPath::root();
+        self.points.clear();
+        for (i, sweep) in self.sweeps.iter().enumerate() {
+            let points = sweep.expand(i, &root.key("sweeps").index(i))?;
+            self.points.extend(points);
         }
         Ok(())
     }
@@ -332,12 +432,15 @@ impl Suite {
                 ),
             ));
         }
-        if self.cases.is_empty() {
-            return Err(FieldError::new(root.key("cases"), "the suite has no cases"));
+        let every = self.every_case();
+        if every.is_empty() {
+            return Err(FieldError::new(
+                root.key("cases"),
+                "the suite has no cases and no sweeps",
+            ));
         }
-        for (i, case) in self.cases.iter().enumerate() {
-            let at = root.key("cases").index(i);
-            if let Some(j) = self.cases[..i].iter().position(|c| c.name == case.name) {
+        for (i, (case, at)) in every.iter().enumerate() {
+            if let Some(j) = every[..i].iter().position(|(c, _)| c.name == case.name) {
                 return Err(FieldError::new(
                     at.key("name"),
                     format!(
@@ -346,7 +449,7 @@ impl Suite {
                     ),
                 ));
             }
-            case.check(&at)?;
+            case.check(at).map_err(|e| self.at_sweep_value(i, e))?;
         }
         Ok(())
     }
@@ -370,6 +473,24 @@ impl Case {
             }
         }
         check_budget(&self.budget, &at.key("budget"), self.replicas)?;
+        if let Some(r) = &self.roulette {
+            r.check()
+                .map_err(|(field, m)| FieldError::new(at.key("roulette").key(field), m))?;
+        }
+        if let Some(k) = self.max_depth {
+            if k > MAX_CASE_DEPTH {
+                return Err(FieldError::new(
+                    at.key("max_depth"),
+                    format!("{k} is outside [0, {MAX_CASE_DEPTH}]"),
+                ));
+            }
+        }
+        if self.depth_resolved && self.max_depth.is_none() {
+            return Err(FieldError::new(
+                at.key("depth_resolved"),
+                "the bounce terms are those up to a depth limit: set `max_depth` too",
+            ));
+        }
         if let Some(s) = &self.sensitivity {
             let at = at.key("sensitivity");
             check::within(

@@ -23,7 +23,7 @@ pub use furnace::{furnace_box, furnace_sphere, Furnace};
 pub use lambert::polygon_irradiance;
 pub use point_light::PlaneUnderPointLight;
 pub use rect_light::PlaneUnderRectangle;
-pub use truncated::Truncated;
+pub use truncated::{BounceTerm, Truncated};
 pub use zoned_sphere::{partly_emitting_sphere, split_sphere, TwoZoneSphere, Zone};
 
 use super::{Scene, SurfacePoint};

@@ -34,6 +34,32 @@ impl AnalyticScene for Truncated<'_> {
     }
 }
 
+/// One bounce term of `scene`, `Tᵏ Le`, as the radiance a sensor measures: what a
+/// depth-resolved estimator's `k`-th value estimates.
+pub struct BounceTerm<'a> {
+    pub scene: &'a dyn AnalyticScene,
+    pub bounce: usize,
+}
+
+impl AnalyticScene for BounceTerm<'_> {
+    fn name(&self) -> &'static str {
+        self.scene.name()
+    }
+    fn scene(&self) -> &Scene {
+        self.scene.scene()
+    }
+    fn radiance(&self, x: &SurfacePoint, direction: DVec3) -> Option<f64> {
+        self.scene.bounce_radiance(self.bounce, x, direction)
+    }
+    fn bounce_radiance(&self, k: usize, x: &SurfacePoint, direction: DVec3) -> Option<f64> {
+        if k == 0 {
+            self.radiance(x, direction)
+        } else {
+            Some(0.0)
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

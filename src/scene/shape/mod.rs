@@ -9,12 +9,14 @@ mod aabox;
 mod disk;
 mod parallelogram;
 mod plane;
+mod single;
 mod sphere;
 mod triangle;
 
 pub use aabox::AxisAlignedBox;
 pub use disk::Disk;
 pub use parallelogram::Parallelogram;
+pub use single::SinglePrecision;
 pub use sphere::Sphere;
 pub use triangle::Triangle;
 
