@@ -1,8 +1,7 @@
 //! The stress study's pieces: sweeps expand into cases (and refuse what they cannot
 //! expand, naming the field), the stress report finds each series' breaking point with
 //! the gate's reason, a case's roulette rule and depth limit reach its estimators, the
-//! bounce terms `Tᵏ Le` are judged against `ρᵏ Le`, and the f32 twin's bias is caught
-//! where a f64 scene passes.
+//! bounce terms `Tᵏ Le` are judged against `ρᵏ Le`.
 
 use furnace::gate::Verdict;
 use furnace::report::{BreakReason, Report};

@@ -26,6 +26,9 @@ const COLOURS: [RGBColor; 10] = [
     RGBColor(23, 190, 207),
 ];
 
+/// A point to draw: `(value, y, y_low, y_high, passed)`.
+type Point = (f64, f64, f64, f64, bool);
+
 /// Which diagnostic a plot shows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum StressAxis {
@@ -64,7 +67,7 @@ pub fn stress_plot(study: &SweepStudy, sensor: usize, axis: StressAxis) -> Optio
         .iter()
         .filter(|s| s.sensor_index == sensor)
         .collect();
-    let points: Vec<Vec<(f64, f64, f64, f64, bool)>> = series
+    let points: Vec<Vec<Point>> = series
         .iter()
         .map(|s| {
             s.points
@@ -150,8 +153,6 @@ pub fn stress_plot(study: &SweepStudy, sensor: usize, axis: StressAxis) -> Optio
     result.ok()?;
     Some(svg)
 }
-
-type Point = (f64, f64, f64, f64, bool);
 
 #[allow(clippy::too_many_arguments)]
 fn draw<X>(

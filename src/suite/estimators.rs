@@ -18,8 +18,11 @@ pub struct EstimatorEntry {
     build: fn() -> Box<dyn Estimator>,
     /// The estimator with a suite's walk options; `None` for a row that takes none (a
     /// planted bug is the bug it is).
-    tuned: Option<fn(&WalkOptions) -> Box<dyn Estimator>>,
+    tuned: Option<Tuned>,
 }
+
+/// A row's constructor with a suite's walk options.
+type Tuned = fn(&WalkOptions) -> Box<dyn Estimator>;
 
 impl EstimatorEntry {
     pub fn build(&self) -> Box<dyn Estimator> {

@@ -1,11 +1,12 @@
 //! The single-precision twin of a shape: what a renderer that stores its geometry in
 //! `f32` computes. Rays are rounded to `f32` before they are cast, the hit point is
-//! `o + t ω` evaluated in `f32` (not re-projected onto the surface), and the points of
-//! area samples (the lights' next events) are rounded to `f32`, each with its offset
+//! `o + t ω` evaluated in `f32` (not re-projected onto the surface), with its offset
 //! bound taken in `f32` ulps (Wächter & Binder, Ray Tracing Gems 2019, ch. 6, in single
-//! precision). Projections stay exact: they place sensors and evaluate closed forms,
-//! which are the measuring device, not the renderer. The f64 shapes and their hot path
-//! are untouched; a suite selects the twin with `"precision": "f32"`.
+//! precision): every vertex a path finds by casting a ray carries single-precision
+//! error. Projections and area samples stay exact: they also place sensors and evaluate
+//! closed forms, which are the measuring device, not the renderer under test. The f64
+//! shapes and their hot path are untouched; a suite selects the twin with
+//! `"precision": "f32"`.
 
 use super::{max_abs, Shape, ShapeHit, ShapePoint};
 use crate::space::sample::SphereSolidAngle;
@@ -76,8 +77,7 @@ impl Shape for SinglePrecision {
     }
 
     fn sample_area(&self, u: DVec2) -> ShapePoint {
-        let at = self.inner.sample_area(u);
-        self.single(at, round(at.point))
+        self.inner.sample_area(u)
     }
 
     fn pdf_area(&self) -> f64 {
