@@ -10,6 +10,8 @@ fn the_shipped_suites_resolve() {
         "suites/quick.json",
         "suites/standard.json",
         "suites/planted.json",
+        "suites/stress.json",
+        "suites/stress-dynamic-range.json",
     ] {
         let s = ResolvedSuite::load(Path::new(file)).unwrap_or_else(|e| panic!("{e}"));
         assert!(!s.cases.is_empty());

@@ -100,6 +100,13 @@ pub fn render(report: &Report, plots: &[((String, usize), Vec<String>)]) -> Stri
             String::new()
         }
     );
+    if !report.sweeps.is_empty() {
+        let _ = writeln!(
+            out,
+            "The suite's {} sweeps are read against their swept values, with each estimator's breaking point, in [stress.md](stress.md).\n",
+            report.sweeps.len()
+        );
+    }
     let f = &report.family;
     let _ = writeln!(
         out,
