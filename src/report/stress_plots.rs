@@ -117,58 +117,53 @@ pub fn stress_plot(study: &SweepStudy, sensor: usize, axis: StressAxis) -> Optio
             }
         })
         .collect();
-    let result = if study.logarithmic {
-        let (x0, x1) = if x1 > x0 {
-            (x0 / 1.5, x1 * 1.5)
-        } else {
-            (x0 / 3.0, x1 * 3.0)
-        };
-        draw(
-            &mut svg,
-            &title,
-            &labels,
-            &points,
-            axis,
-            &study.parameter,
-            (x0..x1).log_scale(),
-            y0..y1,
-        )
+    // A logarithmic axis is drawn as log₁₀ of the value on a linear one (plotters' own
+    // log axis takes minutes to place its ticks over 600 decades).
+    let (points, x0, x1) = if study.logarithmic {
+        let points: Vec<Vec<Point>> = points
+            .into_iter()
+            .map(|s| {
+                s.into_iter()
+                    .map(|p| (p.0.log10(), p.1, p.2, p.3, p.4))
+                    .collect()
+            })
+            .collect();
+        (points, x0.log10(), x1.log10())
     } else {
-        let pad = if x1 > x0 {
-            0.05 * (x1 - x0)
-        } else {
-            0.5 * x0.abs().max(1.0)
-        };
-        draw(
-            &mut svg,
-            &title,
-            &labels,
-            &points,
-            axis,
-            &study.parameter,
-            (x0 - pad)..(x1 + pad),
-            y0..y1,
-        )
+        (points, x0, x1)
     };
-    result.ok()?;
+    let pad = if x1 > x0 {
+        0.05 * (x1 - x0)
+    } else {
+        0.5 * x0.abs().max(1.0)
+    };
+    draw(
+        &mut svg,
+        &title,
+        &labels,
+        &points,
+        axis,
+        &study.parameter,
+        study.logarithmic,
+        ((x0 - pad)..(x1 + pad), y0..y1),
+    )
+    .ok()?;
     Some(svg)
 }
 
+type Ranges = (std::ops::Range<f64>, std::ops::Range<f64>);
+
 #[allow(clippy::too_many_arguments)]
-fn draw<X>(
+fn draw(
     svg: &mut String,
     title: &str,
     labels: &[String],
     points: &[Vec<Point>],
     axis: StressAxis,
     parameter: &str,
-    x: X,
-    y: std::ops::Range<f64>,
-) -> Result<(), Box<dyn std::error::Error>>
-where
-    X: plotters::coord::ranged1d::AsRangedCoord<Value = f64>,
-    X::CoordDescType: plotters::coord::ranged1d::ValueFormatter<f64>,
-{
+    logarithmic: bool,
+    (x, y): Ranges,
+) -> Result<(), Box<dyn std::error::Error>> {
     let root = SVGBackend::with_string(svg, SIZE).into_drawing_area();
     root.fill(&WHITE)?;
     let (title_area, body) = root.split_vertically(34);
@@ -204,7 +199,13 @@ where
         })
         .x_labels(10)
         .y_labels(12)
-        .x_label_formatter(&|v| format!("{v:.0e}"))
+        .x_label_formatter(&|v| {
+            if logarithmic {
+                format!("1e{}", v.round())
+            } else {
+                format!("{v}")
+            }
+        })
         .y_label_formatter(&y_format)
         .light_line_style(WHITE.mix(0.0))
         .draw()?;
