@@ -3,8 +3,10 @@
 //! `o + t ω` evaluated in `f32` (not re-projected onto the surface), with its offset
 //! bound taken in `f32` ulps (Wächter & Binder, Ray Tracing Gems 2019, ch. 6, in single
 //! precision): every vertex a path finds by casting a ray carries single-precision
-//! error. Projections and area samples stay exact: they also place sensors and evaluate
-//! closed forms, which are the measuring device, not the renderer under test. The f64
+//! error. Projections and area samples keep their exact points (they also place sensors
+//! and evaluate closed forms, the measuring device, not the renderer under test) but
+//! take the offset bound in `f32` ulps too, so that the rays spawned from them, cast in
+//! `f32`, leave the surface's side as a renderer's would. The f64
 //! shapes and their hot path are untouched; a suite selects the twin with
 //! `"precision": "f32"`.
 
@@ -35,11 +37,10 @@ impl SinglePrecision {
         })
     }
 
-    /// A point of the inner shape, rounded to `f32`, with an offset bound in `f32` ulps of
+    /// A point of the inner shape at `point`, with an offset bound in `f32` ulps of
     /// the larger of its magnitude and the inner shape's own (recovered from its bound).
-    fn single(&self, at: ShapePoint, point: Vec3) -> ShapePoint {
+    fn single(&self, at: ShapePoint, point: DVec3) -> ShapePoint {
         let size = at.error / (OFFSET_ULPS * f64::EPSILON);
-        let point = point.as_dvec3();
         ShapePoint {
             point,
             normal: round(at.normal).normalize().as_dvec3(),
@@ -64,7 +65,7 @@ impl Shape for SinglePrecision {
         let point = o + t * d;
         Some(ShapeHit {
             t: t as f64,
-            at: self.single(hit.at, point),
+            at: self.single(hit.at, point.as_dvec3()),
         })
     }
 
@@ -73,11 +74,13 @@ impl Shape for SinglePrecision {
     }
 
     fn project(&self, p: DVec3) -> ShapePoint {
-        self.inner.project(p)
+        let at = self.inner.project(p);
+        self.single(at, at.point)
     }
 
     fn sample_area(&self, u: DVec2) -> ShapePoint {
-        self.inner.sample_area(u)
+        let at = self.inner.sample_area(u);
+        self.single(at, at.point)
     }
 
     fn pdf_area(&self) -> f64 {
