@@ -49,6 +49,16 @@ impl SinglePrecision {
     }
 }
 
+impl SinglePrecision {
+    /// An exact point and normal of the inner shape with the `f32` offset bound.
+    fn exact(&self, at: ShapePoint) -> ShapePoint {
+        ShapePoint {
+            error: self.single(at, at.point).error,
+            ..at
+        }
+    }
+}
+
 impl Shape for SinglePrecision {
     fn intersect(&self, ray: &Ray, t_max: f64) -> Option<ShapeHit> {
         let (o, d) = (round(ray.origin), round(ray.direction).normalize());
@@ -74,13 +84,11 @@ impl Shape for SinglePrecision {
     }
 
     fn project(&self, p: DVec3) -> ShapePoint {
-        let at = self.inner.project(p);
-        self.single(at, at.point)
+        self.exact(self.inner.project(p))
     }
 
     fn sample_area(&self, u: DVec2) -> ShapePoint {
-        let at = self.inner.sample_area(u);
-        self.single(at, at.point)
+        self.exact(self.inner.sample_area(u))
     }
 
     fn pdf_area(&self) -> f64 {
