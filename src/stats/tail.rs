@@ -334,7 +334,13 @@ impl TailSketch {
             });
         }
         y.reverse(); // ascending
+        // In units of the largest exceedance: the fit is scale-equivariant (k̂ scale free,
+        // σ̂ in y's units), and its products and logs then stay well inside f64 for
+        // values near its ends (an Le of 1e±300).
+        let unit = y[y.len() - 1];
+        y.iter_mut().for_each(|v| *v /= unit);
         let (k, sigma) = zhang_stephens(&y);
+        let sigma = sigma * unit;
         let k = (y.len() as f64 * k + 10.0 * 0.5) / (y.len() as f64 + 10.0);
         Ok(TailFit {
             k,

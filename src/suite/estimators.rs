@@ -187,12 +187,12 @@ pub static ESTIMATORS: &[EstimatorEntry] = &[
         "PLANTED BUG: path_bsdf ending the path where a dielectric reflects totally (invisible in a sphere: TIR there only on trapped chords)",
         planted::TirAsAbsorption::new()
     ),
-    row!(
+    fixed!(
         "planted_pdf_off_by_1_percent",
         "PLANTED BUG: path_bsdf dividing by 1.01 × each direction's pdf (a bias of −0.98 % in a furnace sphere of albedo 0.5: for `furnace compare` to catch where a gate that claims 5 % passes)",
         planted::PdfOffByFactor::new().with_factor(1.01)
     ),
-    row!(
+    fixed!(
         "planted_slowdown",
         "PLANTED SLOWDOWN: path_bsdf doing 1.5 × its work per sample, its estimates bit-identical (for `furnace compare` to flag slower)",
         planted::Slowdown::new()
