@@ -329,6 +329,13 @@ fn replicas_disagree(replicas: &[Vec<crate::stats::Accumulator>], alpha: f64) ->
     let mut tests = Vec::new();
     for i in 0..values {
         let of_value: Vec<_> = replicas.iter().filter_map(|r| r.get(i).copied()).collect();
+        // A spread at rounding level (an exact estimator) has no variance to compare.
+        let rounding = of_value
+            .iter()
+            .any(|a| a.std_dev() <= crate::stats::ROUNDING_TOLERANCE * a.mean().abs());
+        if rounding {
+            continue;
+        }
         if let Ok(t) = replica_variances_agree(&of_value, alpha, None) {
             tests.push((i, t));
         }

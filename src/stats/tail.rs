@@ -334,9 +334,9 @@ impl TailSketch {
             });
         }
         y.reverse(); // ascending
-        // In units of the largest exceedance: the fit is scale-equivariant (k̂ scale free,
-        // σ̂ in y's units), and its products and logs then stay well inside f64 for
-        // values near its ends (an Le of 1e±300).
+                     // In units of the largest exceedance: the fit is scale-equivariant (k̂ scale free,
+                     // σ̂ in y's units), and its products and logs then stay well inside f64 for
+                     // values near its ends (an Le of 1e±300).
         let unit = y[y.len() - 1];
         y.iter_mut().for_each(|v| *v /= unit);
         let (k, sigma) = zhang_stephens(&y);
