@@ -553,3 +553,46 @@ fn a_sky_reached_by_rare_samples_is_inconclusive_not_biased() {
         );
     }
 }
+
+/// A sphere of radius 1e-5 resting on the inside of a furnace sphere of radius 2 (every
+/// surface ρ = 0.5, Le = 1: L = 2 everywhere). Pure NEE samples the wall by area, whose
+/// gap to the small sphere closes as rθ² at the contact: infinite variance, which read
+/// −2.1 % at 21 SE and −30 % at 145 SE (FAIL) in the stress study. The scene's contact is
+/// declared (`scene::contact`): inconclusive, never a FAIL on the heavy side; BSDF
+/// sampling passes.
+#[test]
+fn nee_at_a_face_to_face_contact_declares_its_infinite_variance() {
+    let text = r#"{"name": "contact", "seed": 1, "cases": [{"name": "near contact",
+      "scene": {"primitives": {"primitives": [
+        {"shape": {"sphere": {"center": [0, 0, 2], "radius": 2, "inward": true}}, "material": {"lambertian": {"albedo": 0.5}}, "emission": 1.0},
+        {"shape": {"sphere": {"center": [0, 0, 1e-5], "radius": 1e-5, "inward": false}}, "material": {"lambertian": {"albedo": 0.5}}, "emission": 1.0}],
+        "closed": true}},
+      "sensors": [{"radiance_meter": {"position": [0.3, 0.0, 1.0], "direction": [-0.3, 0.0, -1.0]}},
+                  {"irradiance_meter": {"primitive": 1, "region": "whole"}}],
+      "expected": {"given": [{"values": [2.0], "source": "closed furnace"}, {"values": [6.283185307179586], "source": "closed furnace"}]},
+      "estimators": ["path_bsdf", "path_nee", "path_nee_solid_angle"],
+      "budget": {"samples": 100000}, "alpha": 1e-4, "replicas": 8,
+      "sensitivity": {"relative_bias": 0.02, "power": 0.9}}]}"#;
+    let suite = ResolvedSuite::from_text(text.into(), Path::new("contact.json")).unwrap();
+    for o in &run(&suite, 1, None).outcomes {
+        match o.estimator.as_str() {
+            "path_bsdf" => assert_eq!(o.verdict, Verdict::Pass, "{o:?}"),
+            _ => {
+                assert_eq!(
+                    o.verdict,
+                    Verdict::Inconclusive,
+                    "{}: {:?}",
+                    o.estimator,
+                    o.reason
+                );
+                assert!(
+                    o.diagnostics
+                        .iter()
+                        .any(|d| d.contains("touch a scattering surface")),
+                    "{:?}",
+                    o.diagnostics
+                );
+            }
+        }
+    }
+}

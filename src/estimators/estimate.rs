@@ -26,9 +26,9 @@ pub enum Diagnostic {
         survival: f64,
         factor: f64,
     },
-    /// Next-event estimation by area onto emitters that meet scattering surfaces at an
-    /// edge ([`crate::scene::contact`]): the geometry term's `1/r²` there makes the
-    /// variance infinite.
+    /// Next-event estimation that samples by area emitters touching scattering surfaces
+    /// ([`crate::scene::contact`]): the geometry term's `1/r²` there makes the variance
+    /// infinite.
     EdgeOfEmitter {
         /// Emitter–surface pairs that meet.
         pairs: usize,
@@ -60,7 +60,7 @@ impl fmt::Display for Diagnostic {
             ),
             Diagnostic::EdgeOfEmitter { pairs } => write!(
                 f,
-                "next-event estimation by area onto emitters that meet a scattering surface at an edge ({pairs} emitter–surface pairs): from a point at distance d of the edge the contribution's second moment grows as 1/d², so the variance is infinite (sample the emitters by solid angle, or combine with BSDF sampling by MIS)"
+                "next-event estimation sampling by area emitters that touch a scattering surface ({pairs} emitter–surface pairs: at an edge, or face to face): from a point at distance d of the contact the contribution's second moment grows as 1/d², so the variance is infinite (sample the emitters by solid angle, or combine with BSDF sampling by MIS)"
             ),
         }
     }

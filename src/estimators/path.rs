@@ -334,11 +334,16 @@ impl Estimator for PathTracer {
 
     fn diagnostics(&self, scene: &Scene, _sensor: &dyn Sensor) -> Vec<Diagnostic> {
         let mut out = self.walk.diagnostics(scene);
-        // Pure NEE by area (MIS weights bound the edge's 1/r²; solid angle has none).
-        if matches!(self.walk.next_event, super::NextEvent::Always)
-            && self.emitters == EmitterSampling::ByArea
-        {
-            let pairs = crate::scene::contact::emitters_meeting_surfaces(scene).len();
+        // Pure NEE that samples a touching emitter by area (MIS weights bound the
+        // contact's 1/r²; an exact solid-angle sampler or a cone has none).
+        if matches!(self.walk.next_event, super::NextEvent::Always) {
+            let contacts = crate::scene::contact::emitters_meeting_surfaces(scene);
+            let pairs = contacts
+                .iter()
+                .filter(|c| {
+                    self.emitters == EmitterSampling::ByArea || c.area_sampled_by_solid_angle(scene)
+                })
+                .count();
             if pairs > 0 {
                 out.push(Diagnostic::EdgeOfEmitter { pairs });
             }

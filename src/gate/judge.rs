@@ -273,12 +273,21 @@ pub fn judge(
     let rare = NormalityRule::default().at_level(per_value)?.rare_value;
     // Rejections that stand: judged ones, and unjudged ones beyond the robust bound; not
     // a constant sample within what a rare second value could explain.
+    // A declared infinite variance leaves only the light side of each value's skewness:
+    // there a large t takes many large values (see [`Unjudged::rejection_stands`]); on
+    // the other side the missing large values explain any deviation.
+    let infinite = est.diagnostics.iter().any(|d| d.infinite_variance());
+    let light_side = |i: usize| {
+        let g = est.values[i].third_standardized();
+        g != 0.0 && !g.is_nan() && tests[i].statistic.signum() == g.signum()
+    };
     let standing: Vec<usize> = rejected
         .iter()
         .copied()
         .filter(|&i| {
             is_unjudged(i).is_none_or(|u| u.rejection_stands(tests[i].statistic, per_value))
                 && !within_a_rare_value(&est.values[i], expected[i], rare)
+                && (!infinite || light_side(i))
         })
         .collect();
     let name = |i: usize| {
