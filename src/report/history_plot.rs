@@ -4,7 +4,7 @@
 //! a band for each point's interval.
 
 use super::history::{JobStats, Run};
-use super::plots::COLOURS;
+use super::plots::{framed, COLOURS};
 use plotters::prelude::*;
 
 const SIZE: (u32, u32) = (1060, 580);
@@ -89,15 +89,7 @@ fn draw(
     labels: &[String],
     (y0, y1): (f64, f64),
 ) -> Result<(), Box<dyn std::error::Error>> {
-    let root = SVGBackend::with_string(svg, SIZE).into_drawing_area();
-    root.fill(&WHITE)?;
-    let (title_area, body) = root.split_vertically(34);
-    title_area.draw(&Text::new(
-        title.to_owned(),
-        (14, 10),
-        ("sans-serif", 18).into_font(),
-    ))?;
-    let (plot, legend) = body.split_horizontally(SIZE.0 - LEGEND_WIDTH);
+    let (plot, legend) = framed(svg, SIZE, LEGEND_WIDTH, title)?;
     let n = labels.len().max(1) as f64;
     let mut chart = ChartBuilder::on(&plot)
         .margin(14)
@@ -165,6 +157,6 @@ fn draw(
         (4, y - 7),
         font,
     ))?;
-    root.present()?;
+    plot.present()?; // the whole canvas: the areas share one backend
     Ok(())
 }

@@ -9,6 +9,29 @@ const SIZE: (u32, u32) = (1060, 580);
 /// Width of the legend column on the right.
 const LEGEND_WIDTH: u32 = 290;
 
+/// A drawing area with the plots' common frame.
+pub(super) type Area<'a> = DrawingArea<SVGBackend<'a>, plotters::coord::Shift>;
+
+/// The frame every plot of a report shares: a white `size` canvas, `title` across its
+/// top, and the rest split into the plot and a legend column of `legend_width` on the
+/// right (so that the legend never hides a line).
+pub(super) fn framed<'a>(
+    svg: &'a mut String,
+    size: (u32, u32),
+    legend_width: u32,
+    title: &str,
+) -> Result<(Area<'a>, Area<'a>), Box<dyn std::error::Error>> {
+    let root = SVGBackend::with_string(svg, size).into_drawing_area();
+    root.fill(&WHITE)?;
+    let (title_area, body) = root.split_vertically(34);
+    title_area.draw(&Text::new(
+        title.to_owned(),
+        (14, 10),
+        ("sans-serif", 18).into_font(),
+    ))?;
+    Ok(body.split_horizontally(size.0 - legend_width))
+}
+
 /// Distinct colours that read on white (Tableau 10).
 pub(super) const COLOURS: [RGBColor; 10] = [
     RGBColor(31, 119, 180),
@@ -153,16 +176,7 @@ fn draw(
     against: Against,
     (xr, yr): Ranges,
 ) -> Result<(), Box<dyn std::error::Error>> {
-    let root = SVGBackend::with_string(svg, SIZE).into_drawing_area();
-    root.fill(&WHITE)?;
-    let (title_area, body) = root.split_vertically(34);
-    title_area.draw(&Text::new(
-        title.to_owned(),
-        (14, 10),
-        ("sans-serif", 18).into_font(),
-    ))?;
-    // The legend gets a column of its own, so that it never hides a line.
-    let (plot, legend) = body.split_horizontally(SIZE.0 - LEGEND_WIDTH);
+    let (plot, legend) = framed(svg, SIZE, LEGEND_WIDTH, title)?;
     let mut chart = ChartBuilder::on(&plot)
         .margin(14)
         .x_label_area_size(44)
@@ -223,6 +237,6 @@ fn draw(
         ))?;
         legend.draw(&Text::new("through each line", (34, y + 9), font))?;
     }
-    root.present()?;
+    plot.present()?; // the whole canvas: the areas share one backend
     Ok(())
 }

@@ -4,6 +4,7 @@
 //! show), and its tail diagnostic `k̂ ± s.e.` with the line `k̂ = 1/2` above which the
 //! variance is infinite. Failing and inconclusive points are drawn hollow.
 
+use super::plots::framed;
 use super::stress::{StressPoint, SweepSeries, SweepStudy};
 use crate::gate::Verdict;
 use plotters::prelude::*;
@@ -164,15 +165,7 @@ fn draw(
     logarithmic: bool,
     (x, y): Ranges,
 ) -> Result<(), Box<dyn std::error::Error>> {
-    let root = SVGBackend::with_string(svg, SIZE).into_drawing_area();
-    root.fill(&WHITE)?;
-    let (title_area, body) = root.split_vertically(34);
-    title_area.draw(&Text::new(
-        title.to_owned(),
-        (14, 10),
-        ("sans-serif", 18).into_font(),
-    ))?;
-    let (plot, legend) = body.split_horizontally(SIZE.0 - LEGEND_WIDTH);
+    let (plot, legend) = framed(svg, SIZE, LEGEND_WIDTH, title)?;
     let (ylo, yhi) = (y.start, y.end);
     let mut chart = ChartBuilder::on(&plot)
         .margin(14)
@@ -273,7 +266,7 @@ fn draw(
         (4, y + 11),
         font,
     ))?;
-    root.present()?;
+    plot.present()?; // the whole canvas: the areas share one backend
     Ok(())
 }
 
