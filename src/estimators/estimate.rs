@@ -165,14 +165,10 @@ pub fn sample_batch(
         .expect("a batch that is never stopped finishes")
 }
 
-/// Samples between checks of the stop flag inside a batch: every sample (one relaxed
-/// atomic load behind a call, against a path's hundreds of nanoseconds), so that even a
-/// batch of walks of 10⁶ bounces answers within one path.
-pub const STOP_CHECK_SAMPLES: u64 = 1;
-
-/// [`sample_batch`], abandoned (`None`) when `stop` turns true, which it reads every
-/// [`STOP_CHECK_SAMPLES`] samples: a batch of long walks (albedo 0.999999: 10⁶ bounces a
-/// path) answers Ctrl-C at once, not minutes later. An abandoned batch is never folded:
+/// [`sample_batch`], abandoned (`None`) when `stop` turns true, which it reads before
+/// every sample (one relaxed atomic load behind a call, against a path's hundreds of
+/// nanoseconds): a batch of long walks (albedo 0.999999: 10⁶ bounces a path) answers
+/// Ctrl-C within one path, not minutes later. An abandoned batch is never folded:
 /// a batch is the unit the seed derivation and the merges are defined on.
 pub fn sample_batch_until(
     scene: &Scene,
@@ -187,8 +183,8 @@ pub fn sample_batch_until(
     let mut rng = runner::batch_rng(plan.seed, b);
     let mut splats = Splats::new(n, terms);
     let samples = plan.batch_len(b);
-    for i in 0..samples {
-        if i.is_multiple_of(STOP_CHECK_SAMPLES) && stop() {
+    for _ in 0..samples {
+        if stop() {
             return None;
         }
         splats.begin();

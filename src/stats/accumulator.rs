@@ -11,7 +11,8 @@
 //! Scaled by a power of two: values far from 1 (an `Le` of 1e300 or 1e-300) are held as
 //! `x·2⁻ᵉ`, with `e` a multiple of [`SCALE_STEP`] taken from the first non-zero sample, so
 //! that `M2 … M4` neither overflow to ∞ nor underflow to 0. Multiplying by a power of two
-//! is exact, so for values within `2^±SCALE_STEP` (`e = 0`) nothing changes, bit for bit.
+//! is exact, so when the first non-zero sample lies within `2^±32` of 1 (`e = 0`), and no
+//! later one exceeds it by `2^256` (which would rescale), nothing changes, bit for bit.
 
 use serde::{Deserialize, Serialize};
 use std::iter::FromIterator;
@@ -48,23 +49,30 @@ pub struct Accumulator {
     scale: i32,
 }
 
-/// Scale exponents are multiples of this: values within `2^±64` of 1 are held as they are,
-/// and no power up to the fourth of a held value can leave the range of `f64`.
+/// Scale exponents are multiples of this: a first sample within `2^±32` of 1 is held as it
+/// is, and no power up to the fourth of a held value near it can leave the range of `f64`.
 pub const SCALE_STEP: i32 = 64;
 
 fn is_zero(e: &i32) -> bool {
     *e == 0
 }
 
-/// The scale exponent for values like `x`: `log₂|x|` rounded to a multiple of [`SCALE_STEP`].
+/// The scale exponent for values like `x ≠ 0`: its binary exponent `⌊log₂|x|⌋` (read
+/// from the bits: this runs for every non-zero sample) rounded to a multiple of
+/// [`SCALE_STEP`].
+#[inline]
 fn scale_for(x: f64) -> i32 {
-    let e = x.abs().log2().round() as i32;
-    (e as f64 / SCALE_STEP as f64).round() as i32 * SCALE_STEP
+    let e = ((x.to_bits() >> 52) & 0x7ff) as i32 - 1023;
+    (e + SCALE_STEP / 2).div_euclid(SCALE_STEP) * SCALE_STEP
 }
 
 /// `x·2ᵏ` for any `k` (`ldexp`), in steps that stay within `f64`'s exponents; exact
 /// unless the result leaves the range of `f64`.
+#[inline]
 fn ldexp(mut x: f64, mut k: i32) -> f64 {
+    if k == 0 {
+        return x;
+    }
     const STEP: i32 = 1000;
     while k > STEP {
         x *= 2f64.powi(STEP);
@@ -213,8 +221,8 @@ impl Accumulator {
         self.scale = e;
     }
 
-    /// The exponent `e` of the power of two the moments are held in (0 for values within
-    /// `2^±64` of 1).
+    /// The exponent `e` of the power of two the moments are held in (0 when the first
+    /// non-zero sample lies within `2^±32` of 1).
     pub fn scale_exponent(&self) -> i32 {
         self.scale
     }
