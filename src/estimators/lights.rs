@@ -32,6 +32,18 @@ pub enum EmitterSampling {
 }
 
 impl EmitterSampling {
+    /// Whether it samples `shape` by area as seen from `from` (by area always; by solid
+    /// angle where the shape offers neither an exact sampler nor a bounding cone there):
+    /// the decision [`EmitterSampling::sample`] and [`EmitterSampling::pdf`] take.
+    pub fn by_area_from(&self, shape: &dyn Shape, from: DVec3) -> bool {
+        match self {
+            EmitterSampling::ByArea => true,
+            EmitterSampling::BySolidAngle => {
+                shape.solid_angle_sampler(from).is_none() && shape.bounding_cone(from).is_none()
+            }
+        }
+    }
+
     /// A point of `shape` and its density in solid angle at `from`; `None` when this `u`
     /// gives no point (e.g. a direction of a bounding cone that misses the shape).
     pub fn sample(&self, shape: &dyn Shape, from: DVec3, u: DVec2) -> Option<(ShapePoint, f64)> {

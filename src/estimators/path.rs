@@ -341,7 +341,8 @@ impl Estimator for PathTracer {
             let pairs = contacts
                 .iter()
                 .filter(|c| {
-                    self.emitters == EmitterSampling::ByArea || c.area_sampled_by_solid_angle(scene)
+                    let emitter = scene.primitive(c.emitter).shape.as_ref();
+                    self.emitters.by_area_from(emitter, c.just_off())
                 })
                 .count();
             if pairs > 0 {

@@ -260,7 +260,9 @@ pub fn judge(
     let p: Vec<f64> = tests.iter().map(|t| t.p_value).collect();
     let (family_p, rejected) = holm_family(&p, alpha)?;
     let power = power_statement(&est, expected, alpha, sensitivity)?;
-    let unjudged = unjudged_values(&est, expected, alpha)?;
+    let per_value = alpha / expected.len().max(1) as f64;
+    let thresholds = NormalityRule::default().at_level(per_value)?;
+    let unjudged = unjudged_values(&est, expected, &thresholds);
     // `unjudged` is in value order: a binary search, not a scan per rejection (a camera
     // can have a million of each).
     let is_unjudged = |i: usize| {
@@ -269,8 +271,7 @@ pub fn judge(
             .ok()
             .map(|k| &unjudged[k])
     };
-    let per_value = alpha / expected.len().max(1) as f64;
-    let rare = NormalityRule::default().at_level(per_value)?.rare_value;
+    let rare = thresholds.rare_value;
     // Rejections that stand: judged ones, and unjudged ones beyond the robust bound; not
     // a constant sample within what a rare second value could explain.
     // A declared infinite variance leaves only the light side of each value's skewness:
@@ -421,10 +422,9 @@ fn out_of_reach(acc: &crate::stats::Accumulator, expected: f64) -> Option<String
 fn unjudged_values(
     est: &Estimate,
     expected: &[f64],
-    alpha: f64,
-) -> Result<Vec<Unjudged>, GateError> {
+    thresholds: &crate::stats::Thresholds,
+) -> Vec<Unjudged> {
     let m = est.values.len().max(1);
-    let thresholds = NormalityRule::default().at_level(alpha / m as f64)?;
     let pooled = if m > 1 {
         pooled_skewness(&est.values).abs()
     } else {
@@ -557,5 +557,5 @@ fn unjudged_values(
             });
         }
     }
-    Ok(out)
+    out
 }

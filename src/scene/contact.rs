@@ -68,13 +68,10 @@ pub struct Contact {
 }
 
 impl Contact {
-    /// Whether sampling the emitter by solid angle near the contact falls back to area
-    /// sampling there (no exact solid-angle sampler and no bounding cone from just off
-    /// the emitter at the contact): then the contact's `1/r²` stays in the estimator.
-    pub fn area_sampled_by_solid_angle(&self, scene: &Scene) -> bool {
-        let shape = scene.primitive(self.emitter).shape.as_ref();
-        let from = self.at + 1e-6 * self.size * self.normal;
-        shape.solid_angle_sampler(from).is_none() && shape.bounding_cone(from).is_none()
+    /// A point just off the emitter at the contact (`10⁻⁶` of its size along its normal):
+    /// where to ask how a light sampler treats the emitter near the contact.
+    pub fn just_off(&self) -> glam::DVec3 {
+        self.at + 1e-6 * self.size * self.normal
     }
 }
 
