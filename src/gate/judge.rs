@@ -559,3 +559,43 @@ fn unjudged_values(
     }
     out
 }
+
+#[cfg(test)]
+mod rare_value_tests {
+    use super::{variance_founded, within_a_rare_value};
+    use crate::stats::Accumulator;
+
+    /// A constant sample is let through only within ε = 1e-3 of its expected value: the
+    /// sky's πL against πL(1 − 1e-8) passes, a constant 0.5 % off (the default
+    /// sensitivity's bias) does not.
+    #[test]
+    fn a_rare_second_value_explains_only_up_to_its_probability() {
+        let constant = Accumulator::from_slice(&[std::f64::consts::PI; 20_000]);
+        assert!(within_a_rare_value(
+            &constant,
+            std::f64::consts::PI * (1.0 - 1e-8),
+            1e-3
+        ));
+        assert!(!within_a_rare_value(
+            &constant,
+            std::f64::consts::PI * 1.005,
+            1e-3
+        ));
+        let spread = Accumulator::from_slice(&[1.0, 2.0, 3.0]);
+        assert!(
+            !within_a_rare_value(&spread, 2.0 + 1e-9, 1e-3),
+            "not constant"
+        );
+    }
+
+    /// Chebyshev's bound is allowed a variance founded on ≥ 100 effective values only:
+    /// 20 000 normal-ish values are; one huge value among 20 000 zeros-and-ones is not.
+    #[test]
+    fn a_variance_resting_on_one_value_is_not_founded() {
+        let even: Vec<f64> = (0..20_000).map(|i| (i % 7) as f64).collect();
+        assert!(variance_founded(&Accumulator::from_slice(&even)));
+        let mut one = vec![1.0; 20_000];
+        one[17] = 1e6;
+        assert!(!variance_founded(&Accumulator::from_slice(&one)));
+    }
+}
