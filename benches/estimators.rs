@@ -10,9 +10,9 @@ use furnace::estimators::{BySolidAngle, Estimator, ParticleTracer, PathTracer, S
 use furnace::scene::named::{furnace_sphere, AnalyticScene, PlaneUnderDisk};
 use furnace::scene::{PrimitiveId, Scene};
 use furnace::sensors::{DiskRegion, IrradianceMeter, Sensor};
+use furnace::Generator;
 use glam::DVec3;
 use rand::SeedableRng;
-use rand_pcg::Pcg64;
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -20,7 +20,7 @@ const PATHS: u64 = 2000;
 
 type MakeEstimator = fn(Skips) -> Box<dyn Estimator>;
 
-fn run(scene: &Scene, sensor: &dyn Sensor, e: &dyn Estimator, rng: &mut Pcg64) -> f64 {
+fn run(scene: &Scene, sensor: &dyn Sensor, e: &dyn Estimator, rng: &mut Generator) -> f64 {
     let mut splats = Splats::new(1, e.terms());
     for _ in 0..PATHS {
         splats.begin();
@@ -83,7 +83,7 @@ fn per_path(c: &mut Criterion) {
         let mut g = c.benchmark_group(format!("per path/{}", case.name));
         g.throughput(Throughput::Elements(PATHS));
         for (name, e) in estimators() {
-            let mut rng = Pcg64::seed_from_u64(1);
+            let mut rng = Generator::seed_from_u64(1);
             g.bench_function(BenchmarkId::from_parameter(name), |b| {
                 b.iter(|| black_box(run(&case.scene, case.sensor.as_ref(), e.as_ref(), &mut rng)))
             });
@@ -130,7 +130,7 @@ fn skips(c: &mut Criterion) {
                         flip(&mut s);
                     }
                     let e = base(s);
-                    let mut rng = Pcg64::seed_from_u64(1);
+                    let mut rng = Generator::seed_from_u64(1);
                     let id = format!("{label} {skip} {}", if on { "on" } else { "off" });
                     g.bench_function(BenchmarkId::from_parameter(id), |b| {
                         b.iter(|| black_box(run(scene, sensor, e.as_ref(), &mut rng)))

@@ -14,9 +14,9 @@ use furnace::scene::named::{furnace_box, AnalyticScene};
 use furnace::scene::PrimitiveId;
 use furnace::sensors::{IrradianceMeter, RadianceMeter, Sensor};
 use furnace::stats::{clopper_pearson, one_sample_t_test, Accumulator, TailSketch};
+use furnace::Generator;
 use glam::DVec3;
 use rand::SeedableRng;
-use rand_pcg::Pcg64;
 use std::f64::consts::PI;
 
 /// A case: name, estimator, sensor, expected value, whether its variance is infinite.
@@ -111,7 +111,7 @@ fn main() {
         let (mut at_m, mut deep, mut no_fit) = (0u64, 0u64, 0u64);
         let mut ks = Vec::new();
         for seed in 0..seeds {
-            let mut rng = Pcg64::seed_from_u64(0x7a11_0000 + seed);
+            let mut rng = Generator::seed_from_u64(0x7a11_0000 + seed);
             let mut sketch = TailSketch::new(capacity).expect("capacity");
             let mut acc = Accumulator::new();
             for _ in 0..n {

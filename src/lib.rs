@@ -69,7 +69,7 @@ pub use glam;
 /// The random-number traits of the public API.
 pub use rand;
 /// The generator the estimators draw from (`Estimator::sample` takes it).
-pub use rand_pcg::Pcg64 as Generator;
+pub use runner::Generator;
 
 pub mod cli;
 pub mod components;

@@ -180,7 +180,7 @@ pub fn sample_batch_until(
 ) -> Option<BatchRecord> {
     let (n, terms) = (sensor.measurements(), estimator.terms().max(1));
     let start = Instant::now();
-    let mut rng = runner::batch_rng(plan.seed, b);
+    let mut rng = crate::Generator::pseudo(runner::batch_rng(plan.seed, b));
     let mut splats = Splats::new(n, terms);
     let samples = plan.batch_len(b);
     for _ in 0..samples {
@@ -188,6 +188,7 @@ pub fn sample_batch_until(
             return None;
         }
         splats.begin();
+        rng.next_sample();
         estimator.sample(scene, sensor, &mut rng, &mut splats);
         splats.end();
     }

@@ -6,8 +6,8 @@ use super::planted::PlantedBug;
 use super::splats::Splats;
 use crate::scene::Scene;
 use crate::sensors::Sensor;
-use rand::{Rng, RngExt};
-use rand_pcg::Pcg64;
+use crate::Generator;
+use rand::Rng;
 use serde::Serialize;
 
 /// Whether an estimator can see a scene through a sensor at all.
@@ -66,7 +66,7 @@ pub trait Estimator: Send + Sync {
     }
 
     /// Draws one sample of every measurement of `sensor` into `out`.
-    fn sample(&self, scene: &Scene, sensor: &dyn Sensor, rng: &mut Pcg64, out: &mut Splats);
+    fn sample(&self, scene: &Scene, sensor: &dyn Sensor, rng: &mut Generator, out: &mut Splats);
 
     /// Warnings about the configuration for this scene (e.g. a Russian roulette rule
     /// whose variance is infinite there).
@@ -94,7 +94,7 @@ impl<E: Estimator + ?Sized> Estimator for &E {
     fn max_depth(&self) -> Option<usize> {
         (**self).max_depth()
     }
-    fn sample(&self, scene: &Scene, sensor: &dyn Sensor, rng: &mut Pcg64, out: &mut Splats) {
+    fn sample(&self, scene: &Scene, sensor: &dyn Sensor, rng: &mut Generator, out: &mut Splats) {
         (**self).sample(scene, sensor, rng, out)
     }
     fn diagnostics(&self, scene: &Scene, sensor: &dyn Sensor) -> Vec<super::Diagnostic> {
@@ -136,18 +136,12 @@ impl<E: MeasurementEstimator> Estimator for PerMeasurement<E> {
     fn applies(&self, scene: &Scene, sensor: &dyn Sensor) -> Applicability {
         self.0.applies(scene, sensor)
     }
-    fn sample(&self, scene: &Scene, sensor: &dyn Sensor, rng: &mut Pcg64, out: &mut Splats) {
+    fn sample(&self, scene: &Scene, sensor: &dyn Sensor, rng: &mut Generator, out: &mut Splats) {
         for j in 0..sensor.measurements() {
-            let v = self.0.sample_measurement(scene, sensor, j, rng);
+            let v = self
+                .0
+                .sample_measurement(scene, sensor, j, &mut rng.for_path());
             out.add(j, v);
         }
     }
-}
-
-/// A generator of its own for one path, seeded from the sample's generator: every path
-/// consumes exactly one draw of the batch stream, so switching a skip on or off (which
-/// changes how many numbers a path uses) leaves every other path bit-identical.
-pub fn path_rng(rng: &mut Pcg64) -> Pcg64 {
-    let state: u128 = rng.random();
-    Pcg64::new(state, 0x0a02_bdbf_7bb3_c0a7_ac28_fa16_a64a_bf96)
 }

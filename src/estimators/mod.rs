@@ -29,7 +29,7 @@ pub use estimate::{
     estimate, sample_batch, sample_batch_until, BatchRecord, BatchTally, Diagnostic, Estimate,
     EstimateError,
 };
-pub use estimator::{path_rng, Applicability, Estimator, MeasurementEstimator, PerMeasurement};
+pub use estimator::{Applicability, Estimator, MeasurementEstimator, PerMeasurement};
 pub use lights::EmitterSampling::{self, ByArea, BySolidAngle};
 pub use mis::Heuristic;
 pub use options::{Roulette, Skips, Survival, WalkOptions};

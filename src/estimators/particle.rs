@@ -10,7 +10,7 @@
 //! land on the sensor by BSDF sampling (Veach 1997, ch. 9).
 
 use super::emission::{sample_particle, total_power, ParticleOrigin};
-use super::estimator::{path_rng, Applicability, Estimator};
+use super::estimator::{Applicability, Estimator};
 use super::mis::Heuristic;
 use super::rules::{Exact, Rules};
 use super::splats::Splats;
@@ -21,9 +21,9 @@ use crate::scene::emitter::DeltaKind;
 use crate::scene::{Scene, SurfacePoint};
 use crate::sensors::{Connection, Sensor};
 use crate::space::Ray;
+use crate::Generator;
 use glam::{DVec2, DVec3};
 use rand::RngExt;
-use rand_pcg::Pcg64;
 
 /// A particle tracer; see the module docs.
 #[derive(Clone, Debug)]
@@ -127,7 +127,7 @@ impl ParticleTracer {
         scene: &Scene,
         sensor: &dyn Sensor,
         origin: &ParticleOrigin,
-        rng: &mut Pcg64,
+        rng: &mut Generator,
         out: &mut Splats,
     ) -> bool {
         let u = DVec2::new(rng.random(), rng.random());
@@ -241,7 +241,7 @@ impl Estimator for ParticleTracer {
         self.walk.max_depth
     }
 
-    fn sample(&self, scene: &Scene, sensor: &dyn Sensor, rng: &mut Pcg64, out: &mut Splats) {
+    fn sample(&self, scene: &Scene, sensor: &dyn Sensor, rng: &mut Generator, out: &mut Splats) {
         self.sample_by(&Exact, scene, sensor, rng, out)
     }
 
@@ -257,11 +257,11 @@ impl ParticleTracer {
         rules: &impl Rules,
         scene: &Scene,
         sensor: &dyn Sensor,
-        rng: &mut Pcg64,
+        rng: &mut Generator,
         out: &mut Splats,
     ) {
         let walk = &self.walk;
-        let mut r = path_rng(rng);
+        let mut r = rng.for_path();
         if total_power(scene) <= 0.0 {
             return;
         }

@@ -5,7 +5,7 @@
 //! lights summed), MIS of light and BSDF sampling (Veach 1997, §9.2), Russian roulette,
 //! a depth limit and depth-resolved output (`Tᵏ Le` per `k`).
 
-use super::estimator::{path_rng, Applicability, Estimator};
+use super::estimator::{Applicability, Estimator};
 use super::lights::{area_light_pdf, has_samplable_light, sample_area_light, EmitterSampling};
 use super::mis::Heuristic;
 use super::rules::{Exact, Rules};
@@ -15,9 +15,9 @@ use super::Diagnostic;
 use crate::scene::bsdf::Transport;
 use crate::scene::{Scene, SurfacePoint};
 use crate::sensors::{Sensor, SensorRay};
+use crate::Generator;
 use glam::{DVec2, DVec3};
 use rand::RngExt;
-use rand_pcg::Pcg64;
 
 /// A path tracer; see the module docs. Build one with [`PathTracer::new`] and the
 /// `with_*` methods, or take a preset ([`PathTracer::uniform`], …).
@@ -88,7 +88,7 @@ impl PathTracer {
         x: &SurfacePoint,
         eval: impl Fn(DVec3) -> f64,
         pdf_projected: impl Fn(DVec3) -> f64,
-        rng: &mut Pcg64,
+        rng: &mut Generator,
     ) -> f64 {
         let skips = &self.walk.skips;
         let test_visibility = !skips.visibility || scene.features().occlusion;
@@ -156,7 +156,7 @@ impl PathTracer {
         scene: &Scene,
         sensor: &dyn Sensor,
         sr: SensorRay,
-        rng: &mut Pcg64,
+        rng: &mut Generator,
         out: &mut Splats,
     ) {
         self.trace_by(&Exact, scene, sensor, sr, rng, out)
@@ -169,7 +169,7 @@ impl PathTracer {
         scene: &Scene,
         sensor: &dyn Sensor,
         sr: SensorRay,
-        rng: &mut Pcg64,
+        rng: &mut Generator,
         out: &mut Splats,
     ) {
         let walk = &self.walk;
@@ -328,7 +328,7 @@ impl Estimator for PathTracer {
         self.walk.max_depth
     }
 
-    fn sample(&self, scene: &Scene, sensor: &dyn Sensor, rng: &mut Pcg64, out: &mut Splats) {
+    fn sample(&self, scene: &Scene, sensor: &dyn Sensor, rng: &mut Generator, out: &mut Splats) {
         self.sample_by(&Exact, scene, sensor, rng, out)
     }
 
@@ -360,11 +360,11 @@ impl PathTracer {
         rules: &impl Rules,
         scene: &Scene,
         sensor: &dyn Sensor,
-        rng: &mut Pcg64,
+        rng: &mut Generator,
         out: &mut Splats,
     ) {
         for j in 0..sensor.measurements() {
-            let mut r = path_rng(rng);
+            let mut r = rng.for_path();
             let u1 = DVec2::new(r.random(), r.random());
             let u2 = DVec2::new(r.random(), r.random());
             if let Some(sr) = sensor.sample_ray(j, u1, u2) {

@@ -9,14 +9,14 @@ use super::*;
 use crate::scene::named::{furnace_sphere, AnalyticScene, PlaneUnderDisk};
 use crate::scene::Scene;
 use crate::sensors::{DiskRegion, IrradianceMeter, PinholeCamera, Sensor};
+use crate::Generator;
 use glam::DVec3;
 use rand::SeedableRng;
-use rand_pcg::Pcg64;
 
 /// The means and second central moments of every measurement after `n` samples from the
 /// stream seeded with `seed`, as bits, folded into one word (FNV-1a over the bits).
 fn fingerprint(scene: &Scene, sensor: &dyn Sensor, e: &dyn Estimator, n: u64) -> u64 {
-    let mut rng = Pcg64::seed_from_u64(0x5eed);
+    let mut rng = Generator::seed_from_u64(0x5eed);
     let mut out = Splats::new(sensor.measurements(), e.terms());
     for _ in 0..n {
         out.begin();

@@ -5,8 +5,8 @@ use super::*;
 use crate::estimators::{Applicability, Estimator, PathTracer, Splats};
 use crate::scene::named::{furnace_sphere, AnalyticScene};
 use crate::sensors::RadianceMeter;
+use crate::Generator;
 use glam::DVec3;
-use rand_pcg::Pcg64;
 
 /// A path tracer whose every sample is off by a relative `bias`.
 struct Biased {
@@ -21,7 +21,7 @@ impl Estimator for Biased {
     fn applies(&self, _scene: &Scene, _sensor: &dyn Sensor) -> Applicability {
         Applicability::Applies
     }
-    fn sample(&self, scene: &Scene, sensor: &dyn Sensor, rng: &mut Pcg64, out: &mut Splats) {
+    fn sample(&self, scene: &Scene, sensor: &dyn Sensor, rng: &mut Generator, out: &mut Splats) {
         for j in 0..sensor.measurements() {
             let mut splats = Splats::new(sensor.measurements(), 1);
             splats.begin();

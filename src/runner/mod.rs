@@ -5,7 +5,10 @@
 //! So a run's result is bit-identical for any number of threads, and a run split into
 //! shards (`i` of `n`, on as many machines) merges to exactly the result of one run.
 
+pub mod generator;
 pub mod seed;
+
+pub use generator::Generator;
 
 use crate::stats::Accumulator;
 use rand_pcg::Pcg64;

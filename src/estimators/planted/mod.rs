@@ -23,8 +23,8 @@ use super::{ParticleTracer, PathTracer};
 use crate::scene::bsdf::{Bsdf, BsdfSample, Transport};
 use crate::scene::Scene;
 use crate::sensors::Sensor;
+use crate::Generator;
 use glam::{DVec2, DVec3};
-use rand_pcg::Pcg64;
 
 mod sealed {
     use super::*;
@@ -36,7 +36,7 @@ mod sealed {
             rules: &impl Rules,
             scene: &Scene,
             sensor: &dyn Sensor,
-            rng: &mut Pcg64,
+            rng: &mut Generator,
             out: &mut Splats,
         );
     }
@@ -52,7 +52,7 @@ impl sealed::Walker for PathTracer {
         rules: &impl Rules,
         scene: &Scene,
         sensor: &dyn Sensor,
-        rng: &mut Pcg64,
+        rng: &mut Generator,
         out: &mut Splats,
     ) {
         PathTracer::sample_by(self, rules, scene, sensor, rng, out)
@@ -66,7 +66,7 @@ impl sealed::Walker for ParticleTracer {
         rules: &impl Rules,
         scene: &Scene,
         sensor: &dyn Sensor,
-        rng: &mut Pcg64,
+        rng: &mut Generator,
         out: &mut Splats,
     ) {
         ParticleTracer::sample_by(self, rules, scene, sensor, rng, out)
@@ -131,7 +131,7 @@ macro_rules! planted {
             fn max_depth(&self) -> Option<usize> {
                 self.inner.max_depth()
             }
-            fn sample(&self, scene: &Scene, sensor: &dyn Sensor, rng: &mut Pcg64, out: &mut Splats) {
+            fn sample(&self, scene: &Scene, sensor: &dyn Sensor, rng: &mut Generator, out: &mut Splats) {
                 sealed::Walker::sample_by(&self.inner, self, scene, sensor, rng, out)
             }
             fn diagnostics(&self, scene: &Scene, sensor: &dyn Sensor) -> Vec<Diagnostic> {

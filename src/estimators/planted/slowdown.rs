@@ -13,8 +13,8 @@ use super::super::PathTracer;
 use super::PlantedBug;
 use crate::scene::Scene;
 use crate::sensors::Sensor;
+use crate::Generator;
 use rand::RngExt;
-use rand_pcg::Pcg64;
 use std::cell::RefCell;
 
 /// `base` doing `factor` times its work per sample (see the module).
@@ -70,7 +70,7 @@ impl<T: Estimator> Estimator for Slowdown<T> {
     fn max_depth(&self) -> Option<usize> {
         self.inner.max_depth()
     }
-    fn sample(&self, scene: &Scene, sensor: &dyn Sensor, rng: &mut Pcg64, out: &mut Splats) {
+    fn sample(&self, scene: &Scene, sensor: &dyn Sensor, rng: &mut Generator, out: &mut Splats) {
         self.inner.sample(scene, sensor, rng, out);
         let mut spare = rng.clone();
         let mut extra = self.factor - 1.0;
