@@ -244,6 +244,14 @@ impl Accumulator {
         self.count > 0 && self.m2 == 0.0
     }
 
+    /// Whether the samples are equal up to rounding: constant, or a standard deviation at
+    /// most [`super::ROUNDING_TOLERANCE`] of the mean's magnitude (what the verdict calls
+    /// exact).
+    pub fn is_constant_up_to_rounding(&self) -> bool {
+        self.is_constant()
+            || (self.count > 1 && self.std_dev() <= super::ROUNDING_TOLERANCE * self.mean().abs())
+    }
+
     /// `ln s²`, finite where `s²` itself overflows or underflows; `NaN` when `n < 2`.
     pub fn ln_variance(&self) -> f64 {
         if self.count < 2 {

@@ -12,7 +12,7 @@ use crate::estimators::{estimate, Estimator};
 use crate::runner::{seed, Plan};
 use crate::scene::Scene;
 use crate::sensors::Sensor;
-use crate::stats::{power, samples_to_detect, NormalityRule, StatsError};
+use crate::stats::{power, samples_to_detect, Accumulator, NormalityRule, StatsError};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
@@ -173,14 +173,18 @@ pub fn plan_bias(
 /// The samples at which the verdict's normality rule ([`NormalityRule`](crate::stats::NormalityRule)) lets the t test
 /// judge every value, from the pilot: enough for its skewness (measured on the pilot, times
 /// [`PILOT_MARGIN`]², since a pilot that missed rare large values underestimates it) and
-/// enough non-zero contributions for the pilot's fraction of them. A value of zero
-/// variance asks for nothing (the rule's own count of equal samples is a verdict's floor,
-/// not a plan's).
-fn samples_to_judge(pilot: &[crate::stats::Accumulator], alpha: f64) -> Result<u64, StatsError> {
+/// enough non-zero contributions for the pilot's fraction of them. A value exact up to
+/// rounding ([`Accumulator::is_constant_up_to_rounding`], as the verdict treats it) asks
+/// for nothing: the skewness of rounding noise says nothing of the estimator (the rule's
+/// own count of equal samples is a verdict's floor, not a plan's).
+pub fn samples_to_judge(pilot: &[Accumulator], alpha: f64) -> Result<u64, StatsError> {
     let rule = NormalityRule::default();
     let floor = rule.min_contributions(alpha)?;
     let mut needed = 0.0f64;
-    for acc in pilot.iter().filter(|a| a.count() > 1 && a.m2() > 0.0) {
+    for acc in pilot
+        .iter()
+        .filter(|a| a.count() > 1 && !a.is_constant_up_to_rounding())
+    {
         let skew = rule.min_samples(acc.skewness().abs(), alpha)? * PILOT_MARGIN.powi(2);
         let fraction = acc.nonzero() as f64 / acc.count() as f64;
         let contributions = if fraction > 0.0 && fraction < 1.0 {

@@ -23,7 +23,10 @@ mod plan;
 mod schedule;
 
 pub(crate) use budget::plan_job_bias;
-pub use budget::{plan_bias, BiasPlan, Budget, DEFAULT_PILOT_SAMPLES, DEFAULT_POWER, PILOT_MARGIN};
+pub use budget::{
+    plan_bias, samples_to_judge, BiasPlan, Budget, DEFAULT_PILOT_SAMPLES, DEFAULT_POWER,
+    PILOT_MARGIN,
+};
 pub use clock::{cpu_timed, thread_cpu_seconds};
 pub use cost::{forecast, CostForecast, PROBE_SAMPLES, PROBE_SECONDS};
 pub use engine::{drive, CurvePoint, Live, Recorded, Sampled, Source, ROUNDING};

@@ -13,17 +13,25 @@
 //!
 //! **Power.** Each gate's budget comes from a pilot of `PILOT` samples on a stream of
 //! its own (`gate::plan_for_bias`): the count at which the one-sample test, at level
-//! `α/m` for each of `m` values, rejects a relative bias of 0.5% of the value with the
+//! `α/m` for each of `m` values, rejects a relative bias of 1% of the value with the
 //! largest relative standard deviation with probability `POWER` = 0.9 (normal
 //! approximation). Every gate asserts that its plan reaches that power (no plan is
 //! capped below it), and prints the power its own run achieves with the standard
 //! deviation it measured.
+//!
+//! **Why 1%.** The claim is what the planted siblings demonstrate: the smallest planted
+//! bias a sibling must be rejected at is 1.0% (the MIS-weight defect in the lobe
+//! furnace; the others are 1.5% to factors of two), and a claim below the smallest
+//! demonstrated bug rests on the power formula alone. Until December 2026 the claim was
+//! 0.5%, which costs `(0.01/0.005)² = 4` times the samples of every planned gate (the
+//! binary ran 142 s on a quiet machine; at 1%, with the plan below, about a quarter).
+//! Renderers that need a finer claim ask for it with `GateBuilder::bias`.
 
 use furnace::stats::sidak_alpha;
 
 pub const FAMILY_ALPHA: f64 = 1e-2;
 pub const GATE_BOUND: usize = 200;
-pub const RELATIVE_BIAS: f64 = 0.005;
+pub const RELATIVE_BIAS: f64 = 0.01;
 pub const POWER: f64 = 0.9;
 pub const PILOT: u64 = 20_000;
 pub const MAX_SAMPLES: u64 = 40_000_000;
@@ -47,7 +55,7 @@ pub fn seed(name: &str) -> u64 {
 }
 
 /// The power a run achieved: the probability that the level-`α/m` test of its worst value
-/// rejects a 0.5% bias, with the standard error it measured.
+/// rejects a 1% bias, with the standard error it measured.
 pub fn achieved_power(est: &furnace::estimators::Estimate, expected: &[f64], alpha: f64) -> f64 {
     let m = expected.len() as f64;
     est.values

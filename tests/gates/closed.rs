@@ -4,7 +4,7 @@
 //! (`gauss-quad`), 24 nodes × 16 panels per axis: the integrands are analytic on each
 //! region (no shadow or footprint edge crosses one), so the rule is exact to rounding
 //! (checked by `quadrature_converges` below: halving the panels changes nothing above
-//! 1e-12 relative, against the 5e-3 bias the gates are planned for).
+//! 1e-12 relative, against the 1e-2 bias the gates are planned for).
 
 use gauss_quad::legendre::GaussLegendre;
 use glam::DVec2;

@@ -9,7 +9,7 @@
 //! lit once by a black disk and sees nothing else). Its sibling forgets the light's
 //! cosine `cos θy = h/|x − y|`, a bias of a few per cent in every pixel. Statistics as in
 //! [`super::budget`]: one gate of a correct estimator (counted in [`super::family`]),
-//! its budget planned to reject a 0.5 % bias with power 0.9; the sibling runs at the
+//! its budget planned to reject a 1 % bias with power 0.9; the sibling runs at the
 //! same budget and seed.
 
 use super::budget::{self, alpha, seed};

@@ -7,7 +7,7 @@
 //!
 //! Statistics as in [`super::budget`]: each gate at the Šidák-split per-gate α
 //! (≈ 5.0e-5; the gates are counted in `family.rs` by [`dielectric_gate_count`]), its
-//! budget planned from a pilot so that a 0.5% relative bias is rejected with power 0.9
+//! budget planned from a pilot so that a 1% relative bias is rejected with power 0.9
 //! (asserted), fixed seeds from the gate's label. Every gate's planted siblings run at
 //! the same plan and must be rejected.
 //!

@@ -6,7 +6,7 @@
 //! the measurements), without using the closed form.
 //!
 //! Budget: `gate::plan_comparison`, from pilots of both: samples shared in the ratio of
-//! the two standard deviations, so that a relative difference of 0.5% is rejected with
+//! the two standard deviations, so that a relative difference of 1% is rejected with
 //! power 0.9 at the per-gate α of [`super::budget`].
 //!
 //! Sibling: the same comparison, at the same budget, with the particle side planted

@@ -11,7 +11,7 @@
 //! others (printed as `≡ <first>`).
 //!
 //! Statistics: see [`super::budget`] (Šidák-split α ≈ 5.0e-5 per gate, power 0.9
-//! against a 0.5% bias, asserted per gate).
+//! against a 1% bias, asserted per gate).
 
 use super::budget::{self, achieved_power, alpha, seed};
 use super::cases::*;
@@ -22,6 +22,7 @@ use furnace::estimators::{
 use furnace::gate::{check_estimator, plan_for_bias, GateConfig, GateReport, Verdict};
 use furnace::runner::Plan;
 use furnace::sensors::Sensor;
+use furnace::study::samples_to_judge;
 use std::sync::Arc;
 
 /// A planted sibling: a defective estimator, or (where no estimator defect changes the
@@ -217,6 +218,10 @@ fn fingerprint(case: &Case, e: &dyn Estimator) -> Vec<[u64; 3]> {
 
 /// Plans, runs and checks one gate and its sibling; panics with the reports unless the
 /// correct estimator passes, the plan reaches the power, and the sibling fails.
+/// How many times its own plan a gate's budget may grow so that its planted twin can be
+/// judged by the t test (see [`gate_with_sibling`]).
+const TWIN_FLOOR_FACTOR: u64 = 8;
+
 pub fn gate_with_sibling(
     case: &Case,
     label: &str,
@@ -238,8 +243,42 @@ pub fn gate_with_sibling(
         budget::MAX_SAMPLES,
     )
     .unwrap();
+    // The budget should also let the gate judge the planted twin: a twin more skewed
+    // than the estimator (or with fewer contributions) may need more samples before the
+    // t test can judge it (the verdict's normality rule). Its pilot, on a stream of its
+    // own, says what that rule needs (`study::samples_to_judge`; its power is not
+    // planned, since its bias is the bug's, not the claim's), and the budget rises to it
+    // when that costs at most `TWIN_FLOOR_FACTOR` times the gate's own plan. A twin that
+    // asks for more (the next-event twins whose missing cosine weighs rare grazing
+    // samples, up to 600× the plan) must fail by the rules that judge without the t
+    // test, and the assert below checks that it does.
+    let (twin_estimator, twin_sensor) = match sib {
+        Sibling::Estimator(s) => (s.as_ref(), case.sensor.as_ref()),
+        Sibling::Sensor(s) => (e, s.as_ref()),
+    };
+    let twin_seed = seed(&format!("{} / {label} / planted twin", case.label()));
+    let twin_pilot = estimate(
+        &case.scene,
+        twin_sensor,
+        twin_estimator,
+        &Plan::new(twin_seed, budget::PILOT),
+    )
+    .unwrap();
+    let twin_needs =
+        samples_to_judge(&twin_pilot.values, a / expected.len().max(1) as f64).unwrap();
+    let own = plan.config.plan.samples;
+    let twin_floor = if twin_needs <= TWIN_FLOOR_FACTOR * own {
+        twin_needs
+    } else {
+        0
+    };
     let mut plan = plan;
-    plan.config.plan.samples = plan.config.plan.samples.max(budget::MIN_SAMPLES);
+    plan.config.plan.samples = plan
+        .config
+        .plan
+        .samples
+        .max(twin_floor)
+        .max(budget::MIN_SAMPLES);
     assert!(
         plan.power() >= budget::POWER,
         "{} / {label}: the budget is capped at {} samples, power {:.3} < {}",

@@ -8,7 +8,7 @@ use furnace::estimators::{estimate, Applicability};
 use furnace::runner::Plan;
 use furnace::stats::samples_to_detect;
 
-/// Projected budget and time of every gate (power 0.9 against 0.5%, α as in `budget`).
+/// Projected budget and time of every gate (power 0.9 against `budget::RELATIVE_BIAS`, α as in `budget`).
 #[test]
 #[ignore]
 fn pilot() {
@@ -39,7 +39,7 @@ fn pilot() {
                 sd = sd.max(acc.std_dev() / x);
                 zmax = zmax.max(((acc.mean() - x) / acc.std_error()).abs());
             }
-            let need = samples_to_detect(0.005, sd, alpha, 0.9).unwrap();
+            let need = samples_to_detect(super::budget::RELATIVE_BIAS, sd, alpha, 0.9).unwrap();
             let secs = need as f64 * r.seconds_per_sample();
             total += secs;
             println!(
