@@ -26,6 +26,13 @@ use super::StudyError;
 /// the requested one unless the run's σ exceeds the pilot's by 10 %.
 pub const PILOT_MARGIN: f64 = 1.1;
 
+/// The further factor on the samples the pilot's skewness asks for. A sample's skewness
+/// grows with its size where the tail is heavy (a small pilot rarely holds the largest
+/// values), so the run's own skewness, which the verdict reads, exceeds the pilot's:
+/// in quick.json's 216 jobs with pilots of 4 096 samples the runs needed up to 1.31×
+/// what the pilot's skewness (times [`PILOT_MARGIN`]²) asked for.
+pub const SKEW_MARGIN: f64 = 1.5;
+
 /// Samples of a bias budget's pilot unless it says otherwise.
 pub const DEFAULT_PILOT_SAMPLES: u64 = 20_000;
 
@@ -185,7 +192,7 @@ pub fn samples_to_judge(pilot: &[Accumulator], alpha: f64) -> Result<u64, StatsE
         .iter()
         .filter(|a| a.count() > 1 && !a.is_constant_up_to_rounding())
     {
-        let skew = rule.min_samples(acc.skewness().abs(), alpha)? * PILOT_MARGIN.powi(2);
+        let skew = rule.min_samples(acc.skewness().abs(), alpha)? * PILOT_MARGIN.powi(2) * SKEW_MARGIN;
         let fraction = acc.nonzero() as f64 / acc.count() as f64;
         let contributions = if fraction > 0.0 && fraction < 1.0 {
             floor as f64 * PILOT_MARGIN / fraction
