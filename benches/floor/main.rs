@@ -11,7 +11,8 @@
 //! `furnace`), and at the end the ratio is measured again as CPU time of the calling
 //! thread (`CLOCK_THREAD_CPUTIME_ID`) over interleaved rounds of both, so that a busy
 //! machine slows both alike: it prints `ns/path` of each and `ratio = library/floor`.
-//! `cargo bench --bench floor -- --ratios` prints only the check and the ratios.
+//! `cargo bench --bench floor -- --ratios` prints only the check and the ratios;
+//! `FLOOR_CASE=sphere/path_nee` keeps the cases whose name contains it.
 
 mod loops;
 
@@ -216,7 +217,12 @@ fn criterion_groups(c: &mut Criterion, cases: &[Case]) {
 }
 
 fn main() {
-    let cases = cases();
+    // `FLOOR_CASE=nee` (say) keeps the cases whose name contains it (for profiling).
+    let only = std::env::var("FLOOR_CASE").unwrap_or_default();
+    let cases: Vec<Case> = cases()
+        .into_iter()
+        .filter(|c| c.name.contains(&only))
+        .collect();
     check(&cases);
     let only_ratios = std::env::args().any(|a| a == "--ratios");
     if !only_ratios {

@@ -135,15 +135,34 @@ pub fn sample_area_light(
     u: DVec2,
 ) -> Option<LightSample> {
     let (id, pmf) = scene.select_emitter(u_select)?;
-    let prim = scene.primitive(id);
-    let (p, pdf) = sampling.sample(prim.shape.as_ref(), from, u)?;
+    let shape = scene.primitive(id).shape.as_ref();
+    // By area the solid-angle density comes from the distance and direction computed
+    // here once (what `by_area_pdf` gives, without a second square root).
+    let (p, pdf) = match sampling {
+        EmitterSampling::ByArea => (shape.sample_area(u), None),
+        EmitterSampling::BySolidAngle => {
+            let (p, pdf) = sampling.sample(shape, from, u)?;
+            (p, Some(pdf))
+        }
+    };
     let point = SurfacePoint::from_shape(p, id);
     let v = point.point - from;
-    let distance = v.length();
-    if distance == 0.0 {
+    let d2 = v.length_squared();
+    if d2 == 0.0 {
         return None;
     }
+    let distance = d2.sqrt();
     let direction = v / distance;
+    let pdf = match pdf {
+        Some(pdf) => pdf,
+        None => {
+            let pdf = area_to_solid_angle(shape.pdf_area(), d2, point.normal.dot(direction));
+            if !(pdf > 0.0 && pdf.is_finite()) {
+                return None;
+            }
+            pdf
+        }
+    };
     Some(LightSample {
         point,
         direction,

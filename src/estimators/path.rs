@@ -31,7 +31,8 @@ pub struct PathTracer {
 #[derive(Clone, Copy, Debug)]
 struct Previous {
     point: DVec3,
-    /// Density of the direction in solid angle (`p⊥ |cos θ|`).
+    /// Density of the direction in solid angle (`p⊥ |cos θ|`; read by MIS alone, 0 at a
+    /// start vertex without MIS).
     pdf: f64,
     /// Whether light was sampled there (the emission found next competes with it).
     next_event: bool,
@@ -122,6 +123,41 @@ impl PathTracer {
         total
     }
 
+    /// The weight `w` and `Le(x, ωo)` of the emission found at `x` by a direction drawn
+    /// at `prev`, passed to `add` where neither is 0. After a next event without MIS the weight is known
+    /// first (0 on a samplable emitter: the next event counted it), and `Le` is not
+    /// evaluated where it is 0; otherwise `Le` comes first, and the MIS weight only where
+    /// something is emitted.
+    #[inline]
+    fn add_emission(
+        &self,
+        rules: &impl Rules,
+        scene: &Scene,
+        prev: &Option<Previous>,
+        x: &SurfacePoint,
+        wo: DVec3,
+        add: impl FnOnce(f64, f64),
+    ) {
+        let after_next_event = prev.is_some_and(|p| p.next_event);
+        if after_next_event && matches!(self.walk.next_event, NextEvent::Always) {
+            let w = rules.found_after_next_event(scene.emitter_pmf(x.primitive) != 0.0);
+            if w != 0.0 {
+                let le = scene.le(x, wo);
+                if le != 0.0 {
+                    add(w, le);
+                }
+            }
+            return;
+        }
+        let le = scene.le(x, wo);
+        if le != 0.0 {
+            let w = self.emission_weight(rules, scene, prev, x);
+            if w != 0.0 {
+                add(w, le);
+            }
+        }
+    }
+
     /// The MIS (or NEE) weight of emission found at `x` by a direction drawn at `prev`.
     #[inline]
     fn emission_weight(
@@ -196,13 +232,19 @@ impl PathTracer {
                 rng,
             );
             out.add_bounce(j, 0, d);
-            let w = sr.ray.direction;
-            let pdf = sensor
-                .start_importance(&x0, w)
-                .map_or(0.0, |s| s.pdf_projected);
+            // The direction's density is read by MIS alone.
+            let pdf = if matches!(walk.next_event, NextEvent::Mis(_)) {
+                let w = sr.ray.direction;
+                let p = sensor
+                    .start_importance(&x0, w)
+                    .map_or(0.0, |s| s.pdf_projected);
+                p * x0.normal.dot(w).abs()
+            } else {
+                0.0
+            };
             prev = Some(Previous {
                 point: x0.point,
-                pdf: pdf * x0.normal.dot(w).abs(),
+                pdf,
                 next_event: true,
             });
         }
@@ -212,13 +254,9 @@ impl PathTracer {
         while let Some(hit) = scene.intersect(&ray, f64::INFINITY) {
             let x = hit.surface;
             let wo = -ray.direction;
-            let le = scene.le(&x, wo);
-            if le != 0.0 {
-                let w = self.emission_weight(rules, scene, &prev, &x);
-                if w != 0.0 {
-                    out.add_bounce(j, depth, beta * w * le);
-                }
-            }
+            self.add_emission(rules, scene, &prev, &x, wo, |w, le| {
+                out.add_bounce(j, depth, beta * w * le)
+            });
             if limit.is_some_and(|k| depth >= k) {
                 break;
             }
@@ -275,7 +313,7 @@ impl PathTracer {
                 pdf: s.pdf * s.direction.z.abs(),
                 next_event: next_event_here,
             });
-            ray = x.spawn(wi);
+            ray = x.spawn_unit(wi);
         }
     }
 }

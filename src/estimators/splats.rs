@@ -35,6 +35,8 @@ pub struct Splats {
     /// The largest per-sample values: one sketch per cell, or one for all cells.
     tails: Vec<TailSketch>,
     terms: usize,
+    /// `cells.len() / terms`, kept (no integer division per contribution).
+    measurements: usize,
     touched: Vec<usize>,
     samples: u64,
     misplaced: u64,
@@ -57,6 +59,7 @@ impl Splats {
             cells: vec![Cell::default(); cells],
             tails: vec![sketch; sketches],
             terms,
+            measurements,
             touched: Vec::with_capacity(64),
             samples: 0,
             misplaced: 0,
@@ -64,14 +67,16 @@ impl Splats {
         }
     }
 
+    #[inline]
     pub fn measurements(&self) -> usize {
-        self.cells.len() / self.terms
+        self.measurements
     }
     pub fn terms(&self) -> usize {
         self.terms
     }
 
     /// Starts a sample.
+    #[inline]
     pub fn begin(&mut self) {
         debug_assert!(!self.open, "begin without end");
         self.samples += 1;
@@ -80,17 +85,20 @@ impl Splats {
 
     /// Adds `value` to measurement `j` of the current sample (to its total; with bounce
     /// terms, to term 0). An index out of range is counted in [`Splats::misplaced`].
+    #[inline]
     pub fn add(&mut self, j: usize, value: f64) {
         self.add_cell(j, 0, value);
     }
 
     /// Adds `value` to the `k`-bounce term of measurement `j`. With one term per
     /// measurement every `k` goes to the total; with `K + 1` terms, `k > K` is misplaced.
+    #[inline]
     pub fn add_bounce(&mut self, j: usize, k: usize, value: f64) {
         let k = if self.terms == 1 { 0 } else { k };
         self.add_cell(j, k, value);
     }
 
+    #[inline]
     fn add_cell(&mut self, j: usize, k: usize, value: f64) {
         if k >= self.terms || j >= self.measurements() {
             self.misplaced += 1;

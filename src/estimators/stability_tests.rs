@@ -132,27 +132,32 @@ fn estimates_are_pinned_bit_for_bit() {
     );
 }
 
-/// Printed by the test above on the code before the planted bugs left the walk.
+/// Printed by the test above. Moved last (in the furnace's next-event and connection
+/// rows and one MIS row of the disk meter) by the floor levers: spawned rays keep their
+/// unit direction un-renormalised, sphere hits and area samples are not re-projected,
+/// and a light sample's density by area uses the distance computed once; each moves
+/// only the last bits of a geometric factor (the floor bench's means over 200 000 paths
+/// on the furnace and plane meters are unchanged in the 7 digits it prints).
 const PINNED: &[(&str, &str, u64)] = &[
     ("furnace", "path_uniform", 0xbd6e1bfb6d09ea3c),
     ("furnace", "path_bsdf", 0xbd6e1bfb6d09ea3c),
-    ("furnace", "path_nee", 0x75df13fe73692e46),
-    ("furnace", "path_nee_solid_angle", 0x75df13fe73692e46),
-    ("furnace", "path_mis_balance", 0x273b61485c3a9b99),
-    ("furnace", "path_mis_power", 0x006f29902a5d0058),
+    ("furnace", "path_nee", 0xc20b60bb079e1a4b),
+    ("furnace", "path_nee_solid_angle", 0xc7e8949aa3a63e76),
+    ("furnace", "path_mis_balance", 0x5f26e7faea406cb9),
+    ("furnace", "path_mis_power", 0xa917012a0176202b),
     ("furnace", "particle_bsdf", 0xa8c7f832281a39c5),
-    ("furnace", "particle_connect", 0x96d39f74b2aa0f06),
-    ("furnace", "particle_mis_power", 0x96d39f74b2aa0f06),
-    ("furnace", "missing_cosine", 0x121e5c6a3915a06a),
-    ("furnace", "missing_cosine_particle", 0xae4277e29bf944cf),
+    ("furnace", "particle_connect", 0x986fea6759f54f95),
+    ("furnace", "particle_mis_power", 0x986fea6759f54f95),
+    ("furnace", "missing_cosine", 0xf33e2e45425f57e4),
+    ("furnace", "missing_cosine_particle", 0x89d7d6a8ee5cfe65),
     ("furnace", "pdf_off_by_factor", 0x5ad11d25dd510479),
     ("furnace", "pdf_off_by_factor_particle", 0xa8c7f832281a39c5),
     ("furnace", "roulette_not_divided", 0x633bc2becbf5e160),
-    ("furnace", "mis_not_one", 0x2146e259a2eea146),
-    ("furnace", "mis_not_one_particle", 0x96d39f74b2aa0f06),
-    ("furnace", "emission_twice", 0x1fec9026ed0da336),
-    ("furnace", "emission_twice_particle", 0x96d39f74b2aa0f06),
-    ("furnace", "forward_bsdf", 0x96d39f74b2aa0f06),
+    ("furnace", "mis_not_one", 0x4ebe55e4525bff08),
+    ("furnace", "mis_not_one_particle", 0x986fea6759f54f95),
+    ("furnace", "emission_twice", 0x6a91ec26d34e12b5),
+    ("furnace", "emission_twice_particle", 0x986fea6759f54f95),
+    ("furnace", "forward_bsdf", 0x986fea6759f54f95),
     ("furnace", "depth_off_by_one", 0x14c303beb6108153),
     ("disk", "path_uniform", 0xbd10e7a867fcb052),
     ("disk", "path_bsdf", 0xbd10e7a867fcb052),
@@ -178,7 +183,7 @@ const PINNED: &[(&str, &str, u64)] = &[
     ("disk meter", "path_bsdf", 0x9a4e379f1388127b),
     ("disk meter", "path_nee", 0xfc0be6e66604a63e),
     ("disk meter", "path_nee_solid_angle", 0xf8ce3aaa792c8976),
-    ("disk meter", "path_mis_balance", 0x379e9721e98087dc),
+    ("disk meter", "path_mis_balance", 0x379e9821e980898f),
     ("disk meter", "path_mis_power", 0xa24139ad495cae0a),
     ("disk meter", "particle_bsdf", 0x24f81c3f4ee6793a),
     ("disk meter", "particle_connect", 0x3f0017cf9f21849a),

@@ -118,6 +118,12 @@ impl SceneBuilder {
             })
             .collect();
         let delta_power = self.delta_lights.iter().map(|l| l.power()).sum();
+        let total_power = running;
+        let pmf = power
+            .iter()
+            .map(|&phi| if phi > 0.0 { phi / total_power } else { 0.0 })
+            .collect();
+        let last_emitter = power.iter().rposition(|&p| p > 0.0);
         Ok(Scene {
             primitives: self.primitives,
             delta_lights: self.delta_lights,
@@ -125,6 +131,8 @@ impl SceneBuilder {
             area_cdf,
             power,
             power_cdf,
+            pmf,
+            last_emitter,
             delta_power,
         })
     }

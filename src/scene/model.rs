@@ -52,6 +52,11 @@ pub struct Scene {
     /// choosing an emitter proportionally to power without a pass over the scene.
     pub(crate) power: Vec<f64>,
     pub(crate) power_cdf: Vec<f64>,
+    /// `Φ_k / Σ Φ` of each primitive (0 for a non-emitter, and for all when nothing
+    /// emits), and the last primitive of non-zero power: [`Scene::select_emitter`]'s
+    /// choice and probability without a pass or a division per call.
+    pub(crate) pmf: Vec<f64>,
+    pub(crate) last_emitter: Option<usize>,
     /// `Σ Φ` over the delta lights.
     pub(crate) delta_power: f64,
 }
@@ -60,6 +65,7 @@ impl Scene {
     pub fn primitives(&self) -> &[Primitive] {
         &self.primitives
     }
+    #[inline]
     pub fn primitive(&self, id: PrimitiveId) -> &Primitive {
         &self.primitives[id.0]
     }
@@ -80,6 +86,7 @@ impl Scene {
     }
 
     /// `Σ Φ` over the area emitters.
+    #[inline]
     pub fn area_emitter_power(&self) -> f64 {
         *self.power_cdf.last().unwrap_or(&0.0)
     }
@@ -91,6 +98,7 @@ impl Scene {
 
     /// An area emitter chosen with probability `Φ_k / Σ Φ` by `u ∈ [0, 1)`, with that
     /// probability; `None` when nothing emits.
+    #[inline]
     pub fn select_emitter(&self, u: f64) -> Option<(PrimitiveId, f64)> {
         let total = self.area_emitter_power();
         let emits = total > 0.0;
@@ -99,19 +107,15 @@ impl Scene {
         }
         let target = u * total;
         // The first primitive whose running sum passes the target: never one of zero power.
-        let last = self.power.iter().rposition(|&p| p > 0.0)?;
+        let last = self.last_emitter?;
         let k = self.power_cdf.partition_point(|&c| c <= target).min(last);
-        Some((PrimitiveId(k), self.power[k] / total))
+        Some((PrimitiveId(k), self.pmf[k]))
     }
 
     /// The probability that [`Scene::select_emitter`] picks `id`.
+    #[inline]
     pub fn emitter_pmf(&self, id: PrimitiveId) -> f64 {
-        let phi = self.power[id.0];
-        if phi > 0.0 {
-            phi / self.area_emitter_power()
-        } else {
-            0.0
-        }
+        self.pmf[id.0]
     }
 
     /// A point of `M` uniform by area: primitive `k` chosen with probability `A_k/|M|`
@@ -142,6 +146,7 @@ impl Scene {
     }
 
     /// The first hit with `t ∈ (0, t_max)` over all primitives.
+    #[inline]
     pub fn intersect(&self, ray: &Ray, t_max: f64) -> Option<Hit> {
         let mut best: Option<Hit> = None;
         let mut t_max = t_max;
@@ -183,11 +188,13 @@ impl Scene {
     }
 
     /// The local frame of the geometric normal at `x`, in which BSDFs are evaluated.
+    #[inline]
     pub fn frame(&self, x: &SurfacePoint) -> Frame {
         Frame::from_normal(x.normal)
     }
 
     /// Emitted radiance `Le(x, ω)`.
+    #[inline]
     pub fn le(&self, x: &SurfacePoint, direction: DVec3) -> f64 {
         self.primitives[x.primitive.0]
             .emission
@@ -195,6 +202,7 @@ impl Scene {
             .map_or(0.0, |e| e.radiance(x.normal, direction))
     }
 
+    #[inline]
     pub fn bsdf(&self, x: &SurfacePoint) -> &dyn Bsdf {
         self.primitives[x.primitive.0].bsdf.as_ref()
     }

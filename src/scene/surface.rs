@@ -31,6 +31,7 @@ pub struct Hit {
 }
 
 impl SurfacePoint {
+    #[inline]
     pub fn from_shape(p: ShapePoint, primitive: PrimitiveId) -> Self {
         Self {
             point: p.point,
@@ -41,11 +42,13 @@ impl SurfacePoint {
     }
 
     /// The origin offset to the side of the surface that `direction` leaves into.
+    #[inline]
     fn offset_origin(&self, direction: DVec3) -> DVec3 {
         self.offset_by(direction, self.error)
     }
 
     /// The point moved by `offset` along `±normal`, to the side `direction` leaves into.
+    #[inline]
     fn offset_by(&self, direction: DVec3, offset: f64) -> DVec3 {
         let side = if self.normal.dot(direction) >= 0.0 {
             1.0
@@ -57,8 +60,19 @@ impl SurfacePoint {
 
     /// A ray leaving the surface along `direction` (normalised here, before the side is
     /// chosen, so that the side agrees with the direction the ray carries).
+    #[inline]
     pub fn spawn(&self, direction: DVec3) -> Ray {
-        let direction = direction.normalize();
+        self.spawn_unit(direction.normalize())
+    }
+
+    /// [`SurfacePoint::spawn`] for a `direction` that is already unit (to rounding: a
+    /// unit local vector rotated by an orthonormal frame), which is taken as it is.
+    #[inline]
+    pub fn spawn_unit(&self, direction: DVec3) -> Ray {
+        debug_assert!(
+            (direction.length_squared() - 1.0).abs() < 1e-9,
+            "not unit: {direction}"
+        );
         Ray {
             origin: self.offset_origin(direction),
             direction,
@@ -98,6 +112,7 @@ impl SurfacePoint {
 }
 
 impl Hit {
+    #[inline]
     pub fn from_shape(h: ShapeHit, primitive: PrimitiveId) -> Self {
         Self {
             t: h.t,

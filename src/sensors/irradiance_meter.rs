@@ -26,6 +26,10 @@ pub struct IrradianceMeter {
     primitive: PrimitiveId,
     shape: Arc<dyn Shape>,
     area: f64,
+    /// The region is the whole primitive ([`Region::whole_shape`] is its shape): points
+    /// are sampled on the shape directly and the front normal at a point of the
+    /// primitive is the point's own normal (no projection).
+    whole: bool,
 }
 
 impl IrradianceMeter {
@@ -63,8 +67,10 @@ impl IrradianceMeter {
                 });
             }
         }
+        let whole = region.whole_shape().is_some_and(|s| Arc::ptr_eq(s, &shape));
         Ok(Self {
             area: region.area(),
+            whole,
             region: Arc::new(region),
             primitive: on,
             shape,
@@ -101,6 +107,26 @@ impl IrradianceMeter {
 
     fn surface_point(&self, p: DVec3) -> SurfacePoint {
         SurfacePoint::from_shape(self.shape.project(p), self.primitive)
+    }
+
+    /// A point of the region uniform by area, on the primitive.
+    #[inline]
+    fn sample_point(&self, u: DVec2) -> SurfacePoint {
+        if self.whole {
+            SurfacePoint::from_shape(self.shape.sample_area(u), self.primitive)
+        } else {
+            self.surface_point(self.region.sample(u))
+        }
+    }
+
+    /// The region's front normal at the point `x` of its primitive.
+    #[inline]
+    fn front_normal(&self, x: &SurfacePoint) -> DVec3 {
+        if self.whole {
+            x.normal
+        } else {
+            self.region.normal_at(x.point)
+        }
     }
 }
 
@@ -166,11 +192,11 @@ impl Sensor for IrradianceMeter {
         u_position: DVec2,
         u_direction: DVec2,
     ) -> Option<SensorRay> {
-        let x = self.surface_point(self.region.sample(u_position));
-        let n = self.region.normal_at(x.point);
+        let x = self.sample_point(u_position);
+        let n = self.front_normal(&x);
         let w = Frame::from_normal(n).to_world(sample_cosine_hemisphere(u_direction));
         Some(SensorRay {
-            ray: x.spawn(w),
+            ray: x.spawn_unit(w),
             weight: PI,
             measurement: 0,
             start: Some(x),
@@ -179,7 +205,7 @@ impl Sensor for IrradianceMeter {
 
     /// `We/p_A = 1` in the front hemisphere; direction density `1/π`.
     fn start_importance(&self, start: &SurfacePoint, direction: DVec3) -> Option<StartImportance> {
-        let c = self.region.normal_at(start.point).dot(direction);
+        let c = self.front_normal(start).dot(direction);
         Some(StartImportance {
             importance: if c > 0.0 { 1.0 } else { 0.0 },
             pdf_projected: cosine_hemisphere_projected_pdf(c),
@@ -189,7 +215,7 @@ impl Sensor for IrradianceMeter {
     fn importance(&self, at: &SurfacePoint, toward_source: DVec3) -> Option<(usize, f64)> {
         (at.primitive == self.primitive
             && self.region.contains(at.point)
-            && self.region.normal_at(at.point).dot(toward_source) > 0.0)
+            && self.front_normal(at).dot(toward_source) > 0.0)
             .then_some((0, 1.0 / self.area))
     }
 
@@ -199,13 +225,13 @@ impl Sensor for IrradianceMeter {
         }
         let v = at.point - from;
         let d2 = v.length_squared();
-        let cos_y = self.region.normal_at(at.point).dot(v).abs() / d2.sqrt();
+        let cos_y = self.front_normal(at).dot(v).abs() / d2.sqrt();
         area_to_solid_angle(1.0 / self.area, d2, cos_y)
     }
 
     /// `y` uniform on `A`: importance `We cos θ_y / (d² p_A) = cos θ_y / d²`.
     fn sample_connection(&self, from: DVec3, u: DVec2) -> Option<Connection> {
-        let y = self.surface_point(self.region.sample(u));
+        let y = self.sample_point(u);
         let v = y.point - from;
         let d2 = v.length_squared();
         if d2 == 0.0 {
@@ -213,7 +239,7 @@ impl Sensor for IrradianceMeter {
         }
         let distance = d2.sqrt();
         let direction = v / distance;
-        let cos_y = -self.region.normal_at(y.point).dot(direction);
+        let cos_y = -self.front_normal(&y).dot(direction);
         if cos_y <= 0.0 {
             return None;
         }

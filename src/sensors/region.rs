@@ -3,7 +3,10 @@
 
 use super::error::{finite_point, positive, unit_vector, SensorError};
 use crate::scene::shape::Shape;
-use crate::space::sample::{UniformDisk, UniformParallelogram, Warp};
+use crate::space::sample::{
+    sample_uniform_disk_concentric, UniformDisk, UniformParallelogram, Warp,
+};
+use crate::space::Frame;
 use glam::{DVec2, DVec3};
 use std::fmt::Debug;
 use std::sync::Arc;
@@ -29,22 +32,33 @@ pub trait Region: Send + Sync + Debug {
     fn quadrature_point(&self, u: DVec2) -> (DVec3, f64) {
         (self.sample(u), 1.0)
     }
+
+    /// The shape the region is the whole of, if it is one ([`PrimitiveRegion`]): its
+    /// points are the shape's, its front normal the shape's normal.
+    fn whole_shape(&self) -> Option<&Arc<dyn Shape>> {
+        None
+    }
 }
 
 /// A disk of radius `r` about `center` with front normal `normal`.
 #[derive(Clone, Copy, Debug)]
 pub struct DiskRegion {
     warp: UniformDisk,
+    /// The frame of the normal, built once ([`UniformDisk`]'s sampling, without
+    /// rebuilding it per point).
+    frame: Frame,
 }
 
 impl DiskRegion {
     pub fn new(center: DVec3, normal: DVec3, radius: f64) -> Result<Self, SensorError> {
+        let warp = UniformDisk {
+            center: finite_point("meter centre", center)?,
+            normal: unit_vector("meter normal", normal)?,
+            radius: positive("meter radius", radius)?,
+        };
         Ok(Self {
-            warp: UniformDisk {
-                center: finite_point("meter centre", center)?,
-                normal: unit_vector("meter normal", normal)?,
-                radius: positive("meter radius", radius)?,
-            },
+            warp,
+            frame: Frame::from_normal(warp.normal),
         })
     }
     pub fn center(&self) -> DVec3 {
@@ -66,8 +80,10 @@ impl Region for DiskRegion {
     fn normal_at(&self, _p: DVec3) -> DVec3 {
         self.warp.normal
     }
+    /// [`UniformDisk`]'s point, in the frame built once.
     fn sample(&self, u: DVec2) -> DVec3 {
-        self.warp.sample(u).map_or(self.warp.center, |s| s.value)
+        let d = self.warp.radius * sample_uniform_disk_concentric(u);
+        self.warp.center + self.frame.to_world(d.extend(0.0))
     }
     fn contains(&self, p: DVec3) -> bool {
         self.warp.pdf(&p) > 0.0
@@ -207,5 +223,8 @@ impl Region for PrimitiveRegion {
     }
     fn name(&self) -> String {
         format!("whole {}", self.shape.name())
+    }
+    fn whole_shape(&self) -> Option<&Arc<dyn Shape>> {
+        Some(&self.shape)
     }
 }

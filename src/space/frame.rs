@@ -17,6 +17,7 @@ pub struct Frame {
 
 impl Frame {
     /// The frame of Duff et al. (2017, listing 3) around the unit vector `n`.
+    #[inline]
     pub fn from_normal(n: DVec3) -> Self {
         let sign = 1.0_f64.copysign(n.z);
         let a = -1.0 / (sign + n.z);
@@ -27,11 +28,13 @@ impl Frame {
     }
 
     /// World coordinates of the local vector `v` (`v.z` along `n`).
+    #[inline]
     pub fn to_world(&self, v: DVec3) -> DVec3 {
         v.x * self.s + v.y * self.t + v.z * self.n
     }
 
     /// Local coordinates of the world vector `v`.
+    #[inline]
     pub fn to_local(&self, v: DVec3) -> DVec3 {
         DVec3::new(v.dot(self.s), v.dot(self.t), v.dot(self.n))
     }

@@ -34,6 +34,7 @@ pub fn solid_angle_to_projected(pdf_solid_angle: f64, cos_theta: f64) -> f64 {
 
 /// `p_σ = p_A |x − y|² / |cos θ_y|`: a density over area at `y` seen from `x` as a density
 /// in solid angle at `x`. Infinite where the surface is seen edge-on (`cos θ_y = 0`).
+#[inline]
 pub fn area_to_solid_angle(pdf_area: f64, distance_squared: f64, cos_theta_y: f64) -> f64 {
     if cos_theta_y == 0.0 {
         f64::INFINITY

@@ -11,6 +11,7 @@ pub struct Ray {
 
 impl Ray {
     /// A ray from `origin` along `direction`, which is normalised here.
+    #[inline]
     pub fn new(origin: DVec3, direction: DVec3) -> Self {
         Self {
             origin,
@@ -19,6 +20,7 @@ impl Ray {
     }
 
     /// The point `x + t ω`.
+    #[inline]
     pub fn at(&self, t: f64) -> DVec3 {
         self.origin + t * self.direction
     }

@@ -1,10 +1,10 @@
 //! The Lambertian BRDF `f_s = ρ/π` (Lambert 1760; Veach 1997, §3.7): reciprocal, with
 //! directional albedo `ρ` for every `ωi`.
 
-use super::{same_side, Bsdf};
+use super::{cosine_direction_on_side, same_side, Bsdf, BsdfSample, Transport};
 use crate::scene::check;
 use crate::scene::error::SceneResult;
-use glam::DVec3;
+use glam::{DVec2, DVec3};
 use std::f64::consts::FRAC_1_PI;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -32,6 +32,18 @@ impl Bsdf for Lambertian {
         } else {
             0.0
         }
+    }
+    /// Cosine-weighted on the side of `given`: `f_s = ρ/π`, `p⊥ = 1/π` (what the
+    /// default's `eval` and `pdf` give, without calling them).
+    #[inline]
+    fn sample(&self, given: DVec3, u: DVec2, _mode: Transport) -> Option<BsdfSample> {
+        let w = cosine_direction_on_side(given, u)?;
+        same_side(given, w).then_some(BsdfSample {
+            direction: w,
+            value: self.albedo * FRAC_1_PI,
+            pdf: FRAC_1_PI,
+            delta: false,
+        })
     }
     fn albedo(&self, wi: DVec3) -> f64 {
         if wi.z != 0.0 {

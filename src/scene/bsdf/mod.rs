@@ -119,6 +119,7 @@ pub trait Bsdf: Send + Sync + Debug {
 
 /// A cosine-weighted direction about the local `z` (density `1/π` in projected solid
 /// angle) on the side of the surface that `given` lies on; `None` for a grazing `given`.
+#[inline]
 pub fn cosine_direction_on_side(given: DVec3, u: DVec2) -> Option<DVec3> {
     if given.z == 0.0 {
         return None;
@@ -147,6 +148,7 @@ pub fn complete_sample<B: Bsdf + ?Sized>(
 }
 
 /// Whether two local directions lie strictly on the same side of the surface.
+#[inline]
 pub(crate) fn same_side(a: DVec3, b: DVec3) -> bool {
     a.z * b.z > 0.0
 }

@@ -15,6 +15,8 @@ pub struct Disk {
     center: DVec3,
     radius: f64,
     plane: Plane,
+    /// The frame of the normal, built once for [`Shape::sample_area`].
+    frame: Frame,
 }
 
 impl Disk {
@@ -26,6 +28,7 @@ impl Disk {
             center,
             radius,
             plane: Plane::through(center, normal, max_abs(center) + radius),
+            frame: Frame::from_normal(normal),
         })
     }
 
@@ -63,7 +66,7 @@ impl Shape for Disk {
 
     fn sample_area(&self, u: DVec2) -> ShapePoint {
         let d = sample_uniform_disk_concentric(u) * self.radius;
-        let f = Frame::from_normal(self.plane.n);
+        let f = &self.frame;
         self.project(self.center + d.x * f.s + d.y * f.t)
     }
 

@@ -104,11 +104,13 @@ const OFFSET_ULPS: f64 = 64.0;
 
 /// The offset bound for a point of magnitude `magnitude` (max-abs coordinate plus the
 /// shape's own size and position).
+#[inline]
 pub(crate) fn offset_bound(magnitude: f64) -> f64 {
     OFFSET_ULPS * f64::EPSILON * magnitude
 }
 
 /// Largest absolute coordinate.
+#[inline]
 pub(crate) fn max_abs(v: DVec3) -> f64 {
     v.abs().max_element()
 }

@@ -4,6 +4,12 @@
 //! Ray/Sphere Intersection" (Ray Tracing Gems 2019, ch. 7): the discriminant is
 //! `R² − |f − (f·ω)ω|²` with `f = o − c`, and the two roots come from the stable
 //! quadratic formula `q = −b − sign(b)√Δ`, `t = q` and `t = c/q`.
+//!
+//! From an origin near the sphere (`|f| ≤ 5R/4`: a point on it, as every spawned ray
+//! of a walk inside or on a sphere has) the hit `o + tω` is kept as computed, with the
+//! normal `±(p − c)/R` (no square root): the stable roots put it within a few ulps of
+//! `|c|∞ + R` of the sphere, inside the offset bound. From farther away the sum
+//! `o + tω` cancels digits of `|f|`, and the hit is re-projected onto the sphere.
 
 use super::{max_abs, offset_bound, Orientation, Shape, ShapeHit, ShapePoint};
 use crate::scene::check;
@@ -22,6 +28,12 @@ pub struct Sphere {
     axis: DVec3,
     cos_theta_max: f64,
     orientation: Orientation,
+    /// `±1/R` (the orientation's sign over the radius): `n = (p − c) · this`.
+    normal_scale: f64,
+    /// `1/|A|`.
+    inv_area: f64,
+    /// The offset bound of every point: [`offset_bound`] of `|c|∞ + R`.
+    error: f64,
 }
 
 impl Sphere {
@@ -38,19 +50,30 @@ impl Sphere {
         cos_theta_max: f64,
         orientation: Orientation,
     ) -> SceneResult<Self> {
+        let center = check::finite_vector("centre c", center)?;
+        let radius = check::length("radius R", radius)?;
+        let cos_theta_max =
+            check::within("cap cos θ_max", cos_theta_max, -1.0, 1.0 - 1e-12, "[−1, 1)")?;
         Ok(Self {
-            center: check::finite_vector("centre c", center)?,
-            radius: check::length("radius R", radius)?,
+            center,
+            radius,
             axis: check::direction("cap axis", axis)?,
-            cos_theta_max: check::within(
-                "cap cos θ_max",
-                cos_theta_max,
-                -1.0,
-                1.0 - 1e-12,
-                "[−1, 1)",
-            )?,
+            cos_theta_max,
             orientation,
+            normal_scale: orientation.sign() / radius,
+            inv_area: 1.0 / (2.0 * PI * radius * radius * (1.0 - cos_theta_max)),
+            error: offset_bound(max_abs(center) + radius),
         })
+    }
+
+    /// The point `c + R w` for the unit `w`, as a [`ShapePoint`] (its normal `±w`).
+    #[inline]
+    fn point_at(&self, w: DVec3) -> ShapePoint {
+        ShapePoint {
+            point: self.center + w * self.radius,
+            normal: w * self.orientation.sign(),
+            error: self.error,
+        }
     }
 
     pub fn center(&self) -> DVec3 {
@@ -80,27 +103,44 @@ impl Shape for Sphere {
     fn intersect(&self, ray: &Ray, t_max: f64) -> Option<ShapeHit> {
         let f = ray.origin - self.center;
         let a = ray.direction.length_squared();
+        // One division by `a` (1 to rounding for a unit direction), off the critical path.
+        let inv_a = 1.0 / a;
         let b = f.dot(ray.direction);
-        let perp = f - (b / a) * ray.direction;
+        let perp = f - (b * inv_a) * ray.direction;
         let discriminant = a * (self.radius * self.radius - perp.length_squared());
         if discriminant < 0.0 {
             return None;
         }
         let c = f.length_squared() - self.radius * self.radius;
         let q = -b - discriminant.sqrt().copysign(b);
-        let (mut t0, mut t1) = (q / a, if q != 0.0 { c / q } else { q / a });
+        let (mut t0, mut t1) = (q * inv_a, if q != 0.0 { c / q } else { q * inv_a });
         if t0 > t1 {
             std::mem::swap(&mut t0, &mut t1);
         }
+        // |f|² ≤ (5/4)² R²: the origin is on or next to the sphere.
+        let near = c <= 0.5625 * self.radius * self.radius;
         for t in [t0, t1] {
             if t > 0.0 && t < t_max {
-                let at = self.project(ray.at(t));
+                let p = ray.at(t);
+                let at = if near {
+                    ShapePoint {
+                        point: p,
+                        normal: (p - self.center) * self.normal_scale,
+                        error: self.error,
+                    }
+                } else {
+                    self.project(p)
+                };
                 if self.in_cap(at.point) {
                     return Some(ShapeHit { t, at });
                 }
             }
         }
         None
+    }
+
+    fn pdf_area(&self) -> f64 {
+        self.inv_area
     }
 
     fn area(&self) -> f64 {
@@ -111,18 +151,20 @@ impl Shape for Sphere {
         let d = p - self.center;
         let len = d.length();
         let outward = if len > 0.0 { d / len } else { self.axis };
-        ShapePoint {
-            point: self.center + outward * self.radius,
-            normal: outward * self.orientation.sign(),
-            error: offset_bound(max_abs(self.center) + self.radius),
-        }
+        self.point_at(outward)
     }
 
     /// Uniform on the cap: a direction uniform in the cone `cos θ ≥ cos θ_max` about the
     /// axis (Archimedes: area on a sphere is uniform in `cos θ`).
     fn sample_area(&self, u: DVec2) -> ShapePoint {
         let w = sample_uniform_cone(u, 1.0 - self.cos_theta_max);
-        self.project(self.center + self.radius * Frame::from_normal(self.axis).to_world(w))
+        // The frame of +z is the identity (Duff et al. 2017 at n = z): no rotation.
+        let w = if self.axis == DVec3::Z {
+            w
+        } else {
+            Frame::from_normal(self.axis).to_world(w)
+        };
+        self.point_at(w)
     }
 
     /// The cone of the sphere itself (exact: every direction in it hits the sphere).

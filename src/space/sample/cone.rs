@@ -8,6 +8,7 @@ use std::f64::consts::PI;
 /// Uniform in solid angle over the cap `cos θ ≥ cos θ_max` about `+z` (pbrt-v4, §A.5.4).
 /// `one_minus_cos_max = 1 − cos θ_max` is passed directly, since forming it from
 /// `cos θ_max` cancels catastrophically for small cones.
+#[inline]
 pub fn sample_uniform_cone(u: DVec2, one_minus_cos_max: f64) -> DVec3 {
     let one_minus_cos = u.x * one_minus_cos_max;
     let cos_theta = 1.0 - one_minus_cos;

@@ -7,6 +7,7 @@ use std::f64::consts::{FRAC_PI_4, PI};
 
 /// Uniform on the unit disk by the concentric map of Shirley & Chiu, "A Low Distortion
 /// Map Between Disk and Square", JGT 2(3), 1997 (area-preserving up to the factor π/4).
+#[inline]
 pub fn sample_uniform_disk_concentric(u: DVec2) -> DVec2 {
     let a = 2.0 * u - DVec2::ONE;
     if a.x == 0.0 && a.y == 0.0 {

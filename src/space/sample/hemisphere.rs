@@ -6,6 +6,7 @@ use std::f64::consts::{FRAC_1_PI, PI};
 
 /// Cosine-weighted hemisphere by Malley's method: lift a uniform point of the unit disk
 /// (pbrt-v4, §A.5.3). Uniform in projected solid angle.
+#[inline]
 pub fn sample_cosine_hemisphere(u: DVec2) -> DVec3 {
     let d = sample_uniform_disk_concentric(u);
     let z = (1.0 - d.length_squared()).max(0.0).sqrt();
@@ -14,6 +15,7 @@ pub fn sample_cosine_hemisphere(u: DVec2) -> DVec3 {
 
 /// Density of [`sample_cosine_hemisphere`] in projected solid angle: `1/π` on the upper
 /// hemisphere.
+#[inline]
 pub fn cosine_hemisphere_projected_pdf(cos_theta: f64) -> f64 {
     if cos_theta > 0.0 {
         FRAC_1_PI
