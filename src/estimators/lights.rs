@@ -127,6 +127,7 @@ pub struct LightSample {
 }
 
 /// Draws an emitter and a point on it as seen from `from`.
+#[inline]
 pub fn sample_area_light(
     scene: &Scene,
     sampling: EmitterSampling,
@@ -156,7 +157,7 @@ pub fn sample_area_light(
     let pdf = match pdf {
         Some(pdf) => pdf,
         None => {
-            let pdf = area_to_solid_angle(shape.pdf_area(), d2, point.normal.dot(direction));
+            let pdf = area_to_solid_angle(scene.pdf_area(id), d2, point.normal.dot(direction));
             if !(pdf > 0.0 && pdf.is_finite()) {
                 return None;
             }

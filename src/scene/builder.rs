@@ -124,6 +124,7 @@ impl SceneBuilder {
             .map(|&phi| if phi > 0.0 { phi / total_power } else { 0.0 })
             .collect();
         let last_emitter = power.iter().rposition(|&p| p > 0.0);
+        let pdf_area = self.primitives.iter().map(|p| p.shape.pdf_area()).collect();
         Ok(Scene {
             primitives: self.primitives,
             delta_lights: self.delta_lights,
@@ -133,6 +134,7 @@ impl SceneBuilder {
             power_cdf,
             pmf,
             last_emitter,
+            pdf_area,
             delta_power,
         })
     }

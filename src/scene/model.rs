@@ -57,6 +57,9 @@ pub struct Scene {
     /// choice and probability without a pass or a division per call.
     pub(crate) pmf: Vec<f64>,
     pub(crate) last_emitter: Option<usize>,
+    /// Each primitive's [`Shape::pdf_area`], read once (light sampling by area needs it
+    /// per sample).
+    pub(crate) pdf_area: Vec<f64>,
     /// `Σ Φ` over the delta lights.
     pub(crate) delta_power: f64,
 }
@@ -112,6 +115,12 @@ impl Scene {
         Some((PrimitiveId(k), self.pmf[k]))
     }
 
+    /// `1/|A|` of primitive `id` ([`Shape::pdf_area`]).
+    #[inline]
+    pub fn pdf_area(&self, id: PrimitiveId) -> f64 {
+        self.pdf_area[id.0]
+    }
+
     /// The probability that [`Scene::select_emitter`] picks `id`.
     #[inline]
     pub fn emitter_pmf(&self, id: PrimitiveId) -> f64 {
@@ -142,6 +151,7 @@ impl Scene {
         for p in &mut out.primitives {
             p.shape = f(&p.shape);
         }
+        out.pdf_area = out.primitives.iter().map(|p| p.shape.pdf_area()).collect();
         out
     }
 

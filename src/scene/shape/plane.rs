@@ -23,6 +23,7 @@ impl Plane {
     }
 
     /// `t` and the projected point where the ray crosses the plane, `t ∈ (0, t_max)`.
+    #[inline]
     pub fn intersect(&self, ray: &Ray, t_max: f64) -> Option<(f64, DVec3)> {
         let denom = self.n.dot(ray.direction);
         if denom == 0.0 {
@@ -36,10 +37,12 @@ impl Plane {
     }
 
     /// Orthogonal projection onto the plane (removes the error of `o + t ω` along `n`).
+    #[inline]
     pub fn project(&self, p: DVec3) -> DVec3 {
         p - self.n * (self.n.dot(p) - self.c)
     }
 
+    #[inline]
     pub fn point(&self, p: DVec3) -> ShapePoint {
         ShapePoint {
             point: p,
