@@ -157,8 +157,11 @@ pub fn plan_bias(
         per_value_alpha,
         target_power,
     )?;
+    // Never fewer than the pilot's own samples: a smaller run's skewness and share of
+    // contributions scatter more than the pilot's, which was all the plan could see.
     let needed = for_power
         .max(samples_to_judge(&pilot.values, per_value_alpha)?)
+        .max(pilot_samples)
         .max(2);
     let samples = needed.min(max_samples).max(2);
     let achieved = power(
@@ -180,19 +183,22 @@ pub fn plan_bias(
 /// The samples at which the verdict's normality rule ([`NormalityRule`](crate::stats::NormalityRule)) lets the t test
 /// judge every value, from the pilot: enough for its skewness (measured on the pilot, times
 /// [`PILOT_MARGIN`]², since a pilot that missed rare large values underestimates it) and
-/// enough non-zero contributions for the pilot's fraction of them. A value exact up to
-/// rounding ([`Accumulator::is_constant_up_to_rounding`], as the verdict treats it) asks
-/// for nothing: the skewness of rounding noise says nothing of the estimator (the rule's
-/// own count of equal samples is a verdict's floor, not a plan's).
+/// enough non-zero contributions for the pilot's fraction of them, times [`SKEW_MARGIN`].
+/// A value exact up to rounding ([`Accumulator::is_constant_up_to_rounding`], as the
+/// verdict treats it) asks for the equal samples that rule out a rare second value
+/// ([`NormalityRule::min_constant_samples`]); the skewness of its rounding noise says
+/// nothing of the estimator.
 pub fn samples_to_judge(pilot: &[Accumulator], alpha: f64) -> Result<u64, StatsError> {
     let rule = NormalityRule::default();
     let floor = rule.min_contributions(alpha)?;
     let mut needed = 0.0f64;
-    for acc in pilot
-        .iter()
-        .filter(|a| a.count() > 1 && !a.is_constant_up_to_rounding())
-    {
-        let skew = rule.min_samples(acc.skewness().abs(), alpha)? * PILOT_MARGIN.powi(2) * SKEW_MARGIN;
+    for acc in pilot.iter().filter(|a| a.count() > 1) {
+        if acc.is_constant_up_to_rounding() {
+            needed = needed.max(rule.min_constant_samples(alpha)? as f64);
+            continue;
+        }
+        let skew =
+            rule.min_samples(acc.skewness().abs(), alpha)? * PILOT_MARGIN.powi(2) * SKEW_MARGIN;
         let fraction = acc.nonzero() as f64 / acc.count() as f64;
         let contributions = if fraction > 0.0 && fraction < 1.0 {
             floor as f64 * PILOT_MARGIN / fraction
