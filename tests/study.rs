@@ -418,6 +418,7 @@ fn an_interrupted_round_keeps_the_batches_that_finished() {
         replicas: 2,
         batch_size: Some(1000),
         seed: 7,
+        sampler: Default::default(),
     };
     let plan = job.plan().unwrap();
     // Rounds of 1, 1, 2, 4, …, 128 batches per replica: stop once 300 of the 512 batches
@@ -463,13 +464,31 @@ fn a_batch_is_abandoned_when_stopped_inside_it() {
         case.sensors[0].sensor.as_ref(),
         case.estimators[0].estimator.as_ref(),
     );
-    assert!(sample_batch_until(scene, sensor, estimator, &plan, 0, &stop).is_none());
+    assert!(sample_batch_until(
+        scene,
+        sensor,
+        estimator,
+        &plan,
+        Default::default(),
+        0,
+        &stop
+    )
+    .is_none());
     assert_eq!(
         checks.load(Ordering::SeqCst),
         4,
         "stopped after 3 of 100 000 samples"
     );
-    let whole = sample_batch_until(scene, sensor, estimator, &plan, 0, &|| false).unwrap();
+    let whole = sample_batch_until(
+        scene,
+        sensor,
+        estimator,
+        &plan,
+        Default::default(),
+        0,
+        &|| false,
+    )
+    .unwrap();
     assert_eq!(whole.samples, 100_000);
 }
 

@@ -12,6 +12,7 @@ fn the_shipped_suites_resolve() {
         "suites/planted.json",
         "suites/stress.json",
         "suites/stress-dynamic-range.json",
+        "suites/rqmc.json",
     ] {
         let s = ResolvedSuite::load(Path::new(file)).unwrap_or_else(|e| panic!("{e}"));
         assert!(!s.cases.is_empty());

@@ -6,7 +6,7 @@
 
 use super::estimator::{Applicability, Estimator};
 use super::splats::Splats;
-use crate::runner::{self, Batch, Plan, RunError, Tally};
+use crate::runner::{self, Batch, Generator, Plan, RunError, Sampler, Tally};
 use crate::scene::Scene;
 use crate::sensors::{Sensor, SensorError};
 use crate::stats::{Accumulator, TailSketch};
@@ -153,7 +153,8 @@ impl Tally for BatchTally {
 /// A batch's index, sample count and tally.
 pub type BatchRecord = Batch<BatchTally>;
 
-/// Samples batch `b` of `plan` from the runner's stream for that batch, and times it.
+/// Samples batch `b` of `plan` from the runner's pseudo-random stream for that batch, and
+/// times it.
 pub fn sample_batch(
     scene: &Scene,
     sensor: &dyn Sensor,
@@ -161,26 +162,30 @@ pub fn sample_batch(
     plan: &Plan,
     b: u64,
 ) -> BatchRecord {
-    sample_batch_until(scene, sensor, estimator, plan, b, &|| false)
-        .expect("a batch that is never stopped finishes")
+    sample_batch_until(scene, sensor, estimator, plan, Sampler::Pseudo, b, &|| {
+        false
+    })
+    .expect("a batch that is never stopped finishes")
 }
 
 /// [`sample_batch`], abandoned (`None`) when `stop` turns true, which it reads before
 /// every sample (one relaxed atomic load behind a call, against a path's hundreds of
 /// nanoseconds): a batch of long walks (albedo 0.999999: 10⁶ bounces a path) answers
 /// Ctrl-C within one path, not minutes later. An abandoned batch is never folded:
-/// a batch is the unit the seed derivation and the merges are defined on.
+/// a batch is the unit the seed derivation and the merges are defined on. `sampler` says
+/// where the uniforms come from ([`Generator::for_batch`]).
 pub fn sample_batch_until(
     scene: &Scene,
     sensor: &dyn Sensor,
     estimator: &dyn Estimator,
     plan: &Plan,
+    sampler: Sampler,
     b: u64,
     stop: &dyn Fn() -> bool,
 ) -> Option<BatchRecord> {
     let (n, terms) = (sensor.measurements(), estimator.terms().max(1));
     let start = Instant::now();
-    let mut rng = crate::Generator::pseudo(runner::batch_rng(plan.seed, b));
+    let mut rng = Generator::for_batch(sampler, plan, b);
     let mut splats = Splats::new(n, terms);
     let samples = plan.batch_len(b);
     for _ in 0..samples {

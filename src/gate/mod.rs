@@ -23,6 +23,7 @@ mod family;
 mod judge;
 mod outcome;
 mod plan;
+mod rqmc;
 
 pub use builder::Gate;
 pub use compare::{compare_estimators, compare_with_plans, Comparison};
@@ -30,6 +31,7 @@ pub use family::{apply_family, FamilyStatement, RunCorrection, RunFamily};
 pub use judge::{judge, power_statement, robust_t, PowerStatement, Sensitivity, Unjudged};
 pub use outcome::{CaseOutcome, JobLabels, MeasurementOutcome, TailShape, SLOPE_LEVEL};
 pub use plan::{plan_comparison, plan_for_bias, ComparisonPlan, GatePlan};
+pub use rqmc::judge_replicas;
 
 use crate::estimators::{Applicability, Estimate, EstimateError, Estimator};
 use crate::runner::Plan;
@@ -233,6 +235,7 @@ pub(crate) fn run_plan(
         replicas: 1,
         batch_size: Some(plan.batch_size),
         seed: plan.seed,
+        sampler: crate::runner::Sampler::Pseudo,
     };
     let start = std::time::Instant::now();
     let clock = || start.elapsed().as_secs_f64();

@@ -3,7 +3,8 @@
 //! replicas. Pure statistics, from what the study engine sampled: the report only
 //! formats these.
 
-use super::{judge, PowerStatement, Sensitivity, Verdict};
+use super::{judge, judge_replicas, PowerStatement, Sensitivity, Verdict};
+use crate::runner::Sampler;
 use crate::stats::{efficiency, loglog_slope, Accumulator, SlopeFit};
 use crate::study::{BiasPlan, CurvePoint, Job, JobPlan, Sampled, Stopped};
 use serde::Serialize;
@@ -52,6 +53,10 @@ pub struct CaseOutcome {
     pub reason: Option<String>,
     pub samples: u64,
     pub replicas: u32,
+    /// Where the uniforms came from; under `sobol` the interval, p-value and resolution
+    /// are Student's t over the replicas' means (`variance` and `efficiency` stay
+    /// per-sample figures, which under RQMC do not give the error).
+    pub sampler: Sampler,
     pub stopped: Stopped,
     pub non_finite: u64,
     pub misplaced: u64,
@@ -141,6 +146,7 @@ impl CaseOutcome {
             reason,
             samples: 0,
             replicas: job.replicas,
+            sampler: job.sampler,
             stopped,
             non_finite: 0,
             misplaced: 0,
@@ -216,10 +222,23 @@ impl CaseOutcome {
         let est_clean = est.non_finite() == 0 && est.misplaced == 0;
         // One sketch per value, or one over all values of a sensor of many.
         let (tails, per_value) = (est.tails.clone(), est.tails.len() == est.values.len());
-        match judge(est, job.expected, job.alpha, sensitivity) {
+        let quasi = plan.sampler == Sampler::Sobol;
+        let judged = if quasi {
+            judge_replicas(
+                est,
+                &sampled.replica_values,
+                job.expected,
+                job.alpha,
+                sensitivity,
+            )
+        } else {
+            judge(est, job.expected, job.alpha, sensitivity)
+        };
+        match judged {
             Ok(mut g) => {
                 let mut unstable = false;
-                if g.verdict == Verdict::Pass {
+                // The replicas' variance check is of per-sample variances: not under RQMC.
+                if g.verdict == Verdict::Pass && !quasi {
                     if let Some(why) = replicas_disagree(&sampled.replica_values, job.alpha) {
                         g.verdict = Verdict::Inconclusive;
                         g.reason = Some(why);

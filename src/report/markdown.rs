@@ -150,6 +150,14 @@ pub fn render(report: &Report, plots: &[((String, usize), Vec<String>)]) -> Stri
             first.alpha,
             md_text(&first.expected_source)
         );
+        if first.sampler == crate::runner::Sampler::Sobol {
+            let _ = writeln!(
+                out,
+                "Sampler: Owen-scrambled Sobol (randomized quasi-Monte Carlo), {} replicas: the interval, p-value and resolution are Student's t over the replicas' means on {} degrees of freedom; σ² and 1/(σ²t) are per-sample figures, which do not give the error here (the slope does).\n",
+                first.replicas,
+                first.replicas.saturating_sub(1)
+            );
+        }
         let _ = writeln!(out, "| estimator | verdict | estimate | expected | p-value | resolution | samples | σ² | t | 1/(σ²t) | slope |");
         let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|---|---|");
         for c in &rows {

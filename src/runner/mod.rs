@@ -8,7 +8,7 @@
 pub mod generator;
 pub mod seed;
 
-pub use generator::Generator;
+pub use generator::{Generator, Sampler};
 
 use crate::stats::Accumulator;
 use rand_pcg::Pcg64;

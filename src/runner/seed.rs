@@ -3,8 +3,13 @@
 //!
 //! ```text
 //! run seed ──job──▶ job seed ──replica r──▶ replica seed ──batch b──▶ PCG64 stream
+//!                       │                        └──block k──▶ Sobol scramble ──path j──▶ path scramble
 //!                       └──pilot──▶ pilot seed (the bias budget's pilot run)
 //! ```
+//!
+//! (The Sobol branch is the quasi-random sampler's, [`super::generator::Sampler::Sobol`]:
+//! one scramble per block of 2¹⁶ samples of a replica, one per path of a sample, and a
+//! pseudo-random stream past the scrambled dimensions.)
 //!
 //! Shard merging and the thread-count independence of every result rest on these
 //! functions returning the same bits forever: `tests` pins their outputs (golden values,
@@ -12,7 +17,7 @@
 //! furnace reports for a given seed.
 
 use rand::SeedableRng;
-use rand_pcg::Pcg64;
+use rand_pcg::{Pcg64, Pcg64Mcg};
 
 /// SplitMix64's output function (Steele, Lea & Flood, "Fast Splittable Pseudorandom
 /// Number Generators", OOPSLA 2014): a bijective mix of 64 bits.
@@ -72,6 +77,25 @@ pub fn batch_rng(seed: u64, batch: u64) -> Pcg64 {
     Pcg64::from_seed(bytes)
 }
 
+/// The scramble key of block `k` (samples `[k·2¹⁶, (k + 1)·2¹⁶)`) of the Sobol sequence
+/// of a replica seeded with `seed`: each block is an independent Owen scrambling.
+pub fn sobol_block(seed: u64, block: u64) -> u64 {
+    mix(seed ^ mix(0x50B0_1000_0000_0000 ^ block))
+}
+
+/// The scramble key of path `j` of a sample whose stream has key `key`: the paths of a
+/// sample (a camera's pixels) see the same point index, each under its own scrambling.
+pub fn sobol_path(key: u64, path: u64) -> u64 {
+    mix(key ^ mix(0x9A7B_0000_0000_0000 ^ path))
+}
+
+/// The pseudo-random stream that pads point `index` of the stream keyed `key` past its
+/// scrambled dimensions (an MCG of 128 bits: its state is two SplitMix64 outputs).
+pub fn sobol_pad(key: u64, index: u64) -> Pcg64Mcg {
+    let k = mix(key ^ mix(0x9AD0_0000_0000_0000 ^ index));
+    Pcg64Mcg::new((u128::from(mix(k)) << 64) | u128::from(mix(k ^ 1)))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -115,6 +139,22 @@ mod tests {
         assert_eq!(got, GOLDEN_STREAM, "batch stream changed: {got:#018x?}");
     }
 
+    #[test]
+    fn sobol_derivations_are_pinned() {
+        let mut pad = sobol_pad(1, 2);
+        let got = [
+            sobol_block(1, 0),
+            sobol_block(1, 1),
+            sobol_path(1, 0),
+            sobol_path(1, 7),
+            pad.next_u64(),
+        ];
+        assert_eq!(
+            got, GOLDEN_SOBOL,
+            "Sobol scramble derivation changed: {got:#018x?}"
+        );
+    }
+
     /// Checked against an independent SplitMix64 in Python (`mix(0)` is SplitMix64's
     /// well-known first output from state 0).
     const GOLDEN: [u64; 9] = [
@@ -127,6 +167,15 @@ mod tests {
         0x9110_7000_0000_0000,
         0x5dee_ce66_d1ce_5eec,
         0x9110_7000_0000_000b,
+    ];
+    /// `sobol_block`, `sobol_path` and the first output of `sobol_pad(1, 2)`, checked
+    /// against an independent SplitMix64 and MCG128-XSL-RR in Python.
+    const GOLDEN_SOBOL: [u64; 5] = [
+        0xcef9_11c4_f9ff_6f35,
+        0x9fd5_3291_c627_1055,
+        0x5051_c25b_4c42_092c,
+        0x646b_7775_70b3_0dea,
+        2_491_686_184_913_126_263,
     ];
     /// The first outputs of PCG64 (rand_pcg's `Lcg128Xsl64`) on batches 0 and 1 of seed 1.
     const GOLDEN_STREAM: [u64; 3] = [

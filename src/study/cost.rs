@@ -52,7 +52,15 @@ pub fn forecast(job: &Job, plan: &JobPlan) -> CostForecast {
     };
     let start = Instant::now();
     let late = || start.elapsed().as_secs_f64() > PROBE_SECONDS;
-    let done = sample_batch_until(job.scene, job.sensor, job.estimator, &probe, 0, &late);
+    let done = sample_batch_until(
+        job.scene,
+        job.sensor,
+        job.estimator,
+        &probe,
+        job.sampler,
+        0,
+        &late,
+    );
     CostForecast {
         probed: done.map_or(0, |b| b.samples),
         seconds: start.elapsed().as_secs_f64(),

@@ -11,7 +11,7 @@
 use super::clock::cpu_timed;
 use super::{next_round, JobPlan, Stopped, StudyError};
 use crate::estimators::{sample_batch_until, BatchRecord, BatchTally, Estimate, Estimator};
-use crate::runner::{self, RunError, Tally};
+use crate::runner::{self, RunError, Sampler, Tally};
 use crate::scene::Scene;
 use crate::sensors::Sensor;
 use crate::stats::Accumulator;
@@ -122,6 +122,7 @@ impl Source for Live<'_> {
                         self.sensor,
                         self.estimator,
                         &plan.replica(r),
+                        plan.sampler,
                         b,
                         self.stop,
                     )
@@ -267,7 +268,7 @@ pub struct Sampled {
     /// Every replica pooled; `None` when nothing was sampled.
     pub pooled: Option<BatchTally>,
     /// Each replica's values (replica-major), when there are ≥ 2 replicas and at most
-    /// [`REPLICA_CHECK_VALUES`] values; empty otherwise.
+    /// [`REPLICA_CHECK_VALUES`] values or the Sobol sampler; empty otherwise.
     pub replica_values: Vec<Vec<Accumulator>>,
     pub samples: u64,
     /// Batches per replica in the last complete round.
@@ -349,11 +350,13 @@ pub fn drive(
     let samples = replicas.iter().map(|r| r.samples).sum();
     // Each replica's own values, for the check that their variances agree (a sensor of a
     // few measurements; a camera's pixels are judged on the pooled tally alone).
+    // Under the Sobol sampler the replicas' means are what the verdict tests: kept for
+    // every sensor.
     let replica_values = if replicas.len() >= 2
         && replicas.iter().all(|r| {
-            r.tally
-                .as_ref()
-                .is_some_and(|t| t.values.len() <= REPLICA_CHECK_VALUES)
+            r.tally.as_ref().is_some_and(|t| {
+                plan.sampler == Sampler::Sobol || t.values.len() <= REPLICA_CHECK_VALUES
+            })
         }) {
         replicas
             .iter()

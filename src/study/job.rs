@@ -4,6 +4,7 @@
 
 use super::{plan_job_bias, Budget, JobPlan, StudyError};
 use crate::estimators::{Applicability, Estimator};
+use crate::runner::Sampler;
 use crate::scene::Scene;
 use crate::sensors::Sensor;
 
@@ -24,6 +25,8 @@ pub struct Job<'a> {
     pub batch_size: Option<u64>,
     /// The job's own seed ([`crate::runner::seed::job`]).
     pub seed: u64,
+    /// Where the estimator's uniforms come from.
+    pub sampler: Sampler,
 }
 
 impl Job<'_> {
@@ -47,6 +50,7 @@ impl Job<'_> {
         let cap = bias.map_or(self.budget.cap(), |b| b.samples);
         let mut plan = JobPlan::new(self.seed, self.replicas, cap, self.batch_size);
         plan.bias = bias;
+        plan.sampler = self.sampler;
         Ok(plan)
     }
 }
@@ -60,6 +64,7 @@ impl std::fmt::Debug for Job<'_> {
             .field("budget", &self.budget)
             .field("replicas", &self.replicas)
             .field("seed", &self.seed)
+            .field("sampler", &self.sampler)
             .finish()
     }
 }

@@ -1,7 +1,7 @@
 //! A job's sampling plan: its replicas, their streams, the batch size and the cap.
 
 use super::BiasPlan;
-use crate::runner::{seed, Plan};
+use crate::runner::{seed, Plan, Sampler};
 use serde::{Deserialize, Serialize};
 
 /// Where each replica's samples come from.
@@ -26,6 +26,10 @@ pub struct JobPlan {
     pub streams: Streams,
     /// What a bias budget was resolved to (its pilot and planned power).
     pub bias: Option<BiasPlan>,
+    /// Where the uniforms come from (replica `r`'s Sobol sequence is scrambled by its
+    /// seed).
+    #[serde(default)]
+    pub sampler: Sampler,
 }
 
 impl JobPlan {
@@ -46,6 +50,7 @@ impl JobPlan {
             samples_per_replica,
             streams: Streams::PerReplica,
             bias: None,
+            sampler: Sampler::Pseudo,
         }
     }
 
@@ -58,6 +63,7 @@ impl JobPlan {
             samples_per_replica: plan.samples,
             streams: Streams::Single,
             bias: None,
+            sampler: Sampler::Pseudo,
         }
     }
 

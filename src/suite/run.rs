@@ -154,6 +154,7 @@ impl<'s> SuiteJob<'s> {
             replicas: self.case.spec.replicas,
             batch_size: self.case.spec.batch_size,
             seed: self.seed,
+            sampler: self.case.spec.sampler,
         }
     }
 

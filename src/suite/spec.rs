@@ -8,6 +8,7 @@ use super::sensors::SensorSpec;
 use super::sweep::{Sweep, SweepPoint};
 use crate::estimators::Roulette;
 use crate::gate::{RunFamily, Sensitivity};
+pub use crate::runner::Sampler;
 pub use crate::study::Budget;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
@@ -102,7 +103,21 @@ pub struct Case {
     /// (as in a renderer that stores geometry in `f32`).
     #[serde(default, skip_serializing_if = "Precision::is_default")]
     pub precision: Precision,
+    /// Where the estimators' uniforms come from: `"pseudo"` (PCG64, the default) or
+    /// `"sobol"` (randomized quasi-Monte Carlo: Owen-scrambled Sobol points, one
+    /// scrambling per replica; judged by Student's t over the replicas' means, so at
+    /// least 4 replicas, and 16 or more for a useful power at a small α).
+    #[serde(default, skip_serializing_if = "is_pseudo")]
+    pub sampler: Sampler,
 }
+
+fn is_pseudo(s: &Sampler) -> bool {
+    *s == Sampler::Pseudo
+}
+
+/// The fewest replicas a case under the Sobol sampler may have: its test has `R − 1`
+/// degrees of freedom, and with 3 the t quantile at α = 10⁻⁵ is already 47.
+pub const MIN_SOBOL_REPLICAS: u32 = 4;
 
 /// The floating-point type of a scene's geometry.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
@@ -462,6 +477,15 @@ impl Case {
             return Err(FieldError::new(
                 at.key("replicas"),
                 format!("{} is outside [2, 1024]", self.replicas),
+            ));
+        }
+        if self.sampler == Sampler::Sobol && self.replicas < MIN_SOBOL_REPLICAS {
+            return Err(FieldError::new(
+                at.key("replicas"),
+                format!(
+                    "{} replicas under the Sobol sampler: its test is Student's t over the replicas' means, which needs at least {MIN_SOBOL_REPLICAS}",
+                    self.replicas
+                ),
             ));
         }
         if let Some(b) = self.batch_size {
