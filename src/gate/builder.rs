@@ -8,11 +8,12 @@
 //! is rejected with probability `power`, then runs [`check_estimator`] on it.
 
 use super::{
-    check_estimator, compare_estimators, compare_with_plans, plan_comparison, plan_for_bias,
-    Comparison, GateConfig, GateError, GatePlan, GateReport, Sensitivity,
+    check_estimator, check_quasi_random, compare_estimators, compare_with_plans, plan_comparison,
+    plan_for_bias, Comparison, GateConfig, GateError, GatePlan, GateReport, Sensitivity,
+    DEFAULT_SOBOL_REPLICAS,
 };
 use crate::estimators::Estimator;
-use crate::runner::Plan;
+use crate::runner::{Plan, Sampler};
 use crate::scene::named::AnalyticScene;
 use crate::scene::Scene;
 use crate::sensors::{ClosedFormError, Sensor};
@@ -31,6 +32,8 @@ pub struct Gate<'a> {
     pilot_samples: u64,
     max_samples: u64,
     samples: Option<u64>,
+    sampler: Sampler,
+    replicas: u32,
 }
 
 impl<'a> Gate<'a> {
@@ -46,6 +49,8 @@ impl<'a> Gate<'a> {
             pilot_samples: 20_000,
             max_samples: 10_000_000,
             samples: None,
+            sampler: Sampler::Pseudo,
+            replicas: DEFAULT_SOBOL_REPLICAS,
         }
     }
     /// The closed forms, one per value of the estimate (see [`check_estimator`]).
@@ -95,6 +100,21 @@ impl<'a> Gate<'a> {
         self
     }
 
+    /// Where the estimator's uniforms come from. Under [`Sampler::Sobol`] the budget is
+    /// split into [`Gate::replicas`] independently scrambled replicas and judged by
+    /// Student's t over their means ([`check_quasi_random`]); a planned budget is the one
+    /// the pseudo-random pilot plans (enough whenever the quasi-random error is not
+    /// larger, and the verdict states the power it reached).
+    pub fn sampler(mut self, sampler: Sampler) -> Self {
+        self.sampler = sampler;
+        self
+    }
+    /// Replicas under the Sobol sampler (16 by default, [`DEFAULT_SOBOL_REPLICAS`]).
+    pub fn replicas(mut self, replicas: u32) -> Self {
+        self.replicas = replicas;
+        self
+    }
+
     /// What a pass claims: [`Gate::bias`] rejected with [`Gate::power`].
     pub fn sensitivity(&self) -> Sensitivity {
         Sensitivity {
@@ -141,7 +161,19 @@ impl<'a> Gate<'a> {
                 sensitivity: self.sensitivity(),
             }
         };
-        check_estimator(self.scene, self.sensor, estimator, &self.expected, &config)
+        match self.sampler {
+            Sampler::Pseudo => {
+                check_estimator(self.scene, self.sensor, estimator, &self.expected, &config)
+            }
+            Sampler::Sobol => check_quasi_random(
+                self.scene,
+                self.sensor,
+                estimator,
+                &self.expected,
+                &config,
+                self.replicas,
+            ),
+        }
     }
 
     /// [`Gate::check`] for `cargo test`: panics with the gate's explanation unless it

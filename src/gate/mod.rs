@@ -31,7 +31,7 @@ pub use family::{apply_family, FamilyStatement, RunCorrection, RunFamily};
 pub use judge::{judge, power_statement, robust_t, PowerStatement, Sensitivity, Unjudged};
 pub use outcome::{CaseOutcome, JobLabels, MeasurementOutcome, TailShape, SLOPE_LEVEL};
 pub use plan::{plan_comparison, plan_for_bias, ComparisonPlan, GatePlan};
-pub use rqmc::judge_replicas;
+pub use rqmc::{check_quasi_random, judge_replicas, DEFAULT_SOBOL_REPLICAS};
 
 use crate::estimators::{Applicability, Estimate, EstimateError, Estimator};
 use crate::runner::Plan;

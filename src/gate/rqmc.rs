@@ -198,3 +198,75 @@ fn replica_power(
         zero_expected,
     })
 }
+
+/// Replicas of a quasi-random gate unless the caller says otherwise: with `R − 1 = 15`
+/// degrees of freedom the two-sided t quantile at α = 10⁻⁴ is 5.2 (the normal's 3.9), at
+/// 10⁻⁵ 6.4 (against 4.4; with 8 replicas it would be 10.7 and 13.0): a resolution within
+/// 1.5× of the normal test's for 16 replicas, against 2.7× for 8.
+pub const DEFAULT_SOBOL_REPLICAS: u32 = 16;
+
+/// [`super::check_estimator`] under the Sobol sampler: `config.plan.samples` split into
+/// `replicas` independently scrambled replicas (of `config.plan.batch_size` per batch,
+/// seeds from `config.plan.seed`), judged by [`judge_replicas`].
+pub fn check_quasi_random(
+    scene: &crate::scene::Scene,
+    sensor: &dyn crate::sensors::Sensor,
+    estimator: &dyn crate::estimators::Estimator,
+    expected: &[f64],
+    config: &super::GateConfig,
+    replicas: u32,
+) -> Result<GateReport, GateError> {
+    use crate::estimators::{Applicability, EstimateError};
+    use crate::study::{drive, Budget, Job, Live};
+    if let Some((index, &value)) = expected.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        return Err(GateError::ExpectedNotFinite { index, value });
+    }
+    if let Applicability::NotApplicable { reason } = estimator.applies(scene, sensor) {
+        return Ok(GateReport {
+            estimator: estimator.name(),
+            sensor: sensor.name(),
+            verdict: Verdict::NotApplicable,
+            reason: Some(reason),
+            p_value: 1.0,
+            alpha: config.alpha,
+            estimate: None,
+            expected: expected.to_vec(),
+            tests: Vec::new(),
+            power: None,
+            unjudged: Vec::new(),
+            standing: 0,
+        });
+    }
+    sensor.validate(scene).map_err(EstimateError::from)?;
+    let name = estimator.name();
+    let job = Job {
+        name: &name,
+        scene,
+        sensor,
+        estimator,
+        expected,
+        budget: Budget::Samples(config.plan.samples),
+        alpha: config.alpha,
+        replicas: replicas.max(2),
+        batch_size: Some(config.plan.batch_size),
+        seed: config.plan.seed,
+        sampler: crate::runner::Sampler::Sobol,
+    };
+    let plan = job.plan()?;
+    let start = std::time::Instant::now();
+    let clock = || start.elapsed().as_secs_f64();
+    let sampled = drive(&job, &plan, &mut Live::new(&job), &clock)?;
+    let Some(est) = sampled.estimate(&job) else {
+        return Err(GateError::Stats(StatsError::TooFewSamples {
+            needed: 2,
+            got: 0,
+        }));
+    };
+    judge_replicas(
+        est,
+        &sampled.replica_values,
+        expected,
+        config.alpha,
+        &config.sensitivity,
+    )
+}

@@ -12,7 +12,7 @@ fn the_family_fits_its_bound() {
     let matrix = count_gates(&all_cases());
     let walks = walk_gates().len();
     let identity = identity_cases().len();
-    let calibration = super::calibration::GATES;
+    let calibration = super::calibration::GATES + super::rqmc::GATES;
     let external = super::external::external_cases().len() + super::closed_form::GATES;
     let dielectric = super::dielectric::dielectric_gate_count();
     let total = matrix + walks + identity + calibration + external + dielectric;

@@ -12,5 +12,6 @@ mod identity;
 mod matrix;
 mod pilot;
 mod planted_sensor;
+mod rqmc;
 mod threads;
 mod walks;
