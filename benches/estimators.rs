@@ -3,7 +3,8 @@
 //! one-measurement sensor drawn on one thread (so one sample is one path); divide the
 //! reported time by `PATHS`, or read the throughput in paths per second.
 //!
-//! `cargo bench --bench estimators` (about a minute on two cores).
+//! `cargo bench --bench estimators` (about a minute on two cores); `-- sampler/` for the
+//! pseudo-random and Sobol samplers side by side.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use furnace::estimators::{BySolidAngle, Estimator, ParticleTracer, PathTracer, Skips, Splats};
@@ -92,6 +93,43 @@ fn per_path(c: &mut Criterion) {
     }
 }
 
+/// The samplers side by side: `PATHS` samples, each begun by `next_sample` as the engine
+/// does, from the pseudo-random batch stream and from a Sobol replica (the ratio is the
+/// quasi-random generator's cost per path).
+fn samplers(c: &mut Criterion) {
+    use furnace::runner::{Plan, Sampler};
+    let plan = Plan::new(1, 1 << 16);
+    for case in cases() {
+        let mut g = c.benchmark_group(format!("sampler/{}", case.name));
+        g.throughput(Throughput::Elements(PATHS));
+        for (name, e) in [
+            (
+                "PT bsdf",
+                Box::new(PathTracer::bsdf()) as Box<dyn Estimator>,
+            ),
+            ("PT nee area", Box::new(PathTracer::nee())),
+        ] {
+            for sampler in [Sampler::Pseudo, Sampler::Sobol] {
+                let id = format!("{name}/{}", sampler.name());
+                g.bench_function(BenchmarkId::from_parameter(id), |b| {
+                    b.iter(|| {
+                        let mut rng = Generator::for_batch(sampler, &plan, 0);
+                        let mut splats = Splats::new(1, e.terms());
+                        for _ in 0..PATHS {
+                            splats.begin();
+                            rng.next_sample();
+                            e.sample(&case.scene, case.sensor.as_ref(), &mut rng, &mut splats);
+                            splats.end();
+                        }
+                        black_box(splats.finish()[0].mean())
+                    })
+                });
+            }
+        }
+        g.finish();
+    }
+}
+
 fn skips(c: &mut Criterion) {
     type Flip = fn(&mut Skips);
     let flips: [(&str, Flip); 4] = [
@@ -152,6 +190,6 @@ fn config() -> Criterion {
 criterion_group! {
     name = benches;
     config = config();
-    targets = per_path, skips
+    targets = per_path, samplers, skips
 }
 criterion_main!(benches);

@@ -200,9 +200,10 @@ fn replica_power(
 }
 
 /// Replicas of a quasi-random gate unless the caller says otherwise: with `R − 1 = 15`
-/// degrees of freedom the two-sided t quantile at α = 10⁻⁴ is 5.2 (the normal's 3.9), at
-/// 10⁻⁵ 6.4 (against 4.4; with 8 replicas it would be 10.7 and 13.0): a resolution within
-/// 1.5× of the normal test's for 16 replicas, against 2.7× for 8.
+/// degrees of freedom the two-sided t quantile at α = 10⁻⁴ is 5.24 (the normal's 3.89),
+/// at 10⁻⁵ 6.50 (against 4.42; with 8 replicas it would be 7.88 and 11.21): a resolution
+/// within 1.5× of what the same spread would give the normal test for 16 replicas,
+/// against 2.5× for 8 (`rqmc_tests::the_quoted_t_quantiles`).
 pub const DEFAULT_SOBOL_REPLICAS: u32 = 16;
 
 /// [`super::check_estimator`] under the Sobol sampler: `config.plan.samples` split into
@@ -270,3 +271,7 @@ pub fn check_quasi_random(
         &config.sensitivity,
     )
 }
+
+#[cfg(test)]
+#[path = "rqmc_tests.rs"]
+mod tests;

@@ -95,6 +95,9 @@ struct Sobol {
     paths: u64,
     /// The pseudo-random stream past [`DIMENSIONS`], made when first needed.
     pad: Option<Pcg64Mcg>,
+    /// Coordinates of dimensions `4⌊dim/4⌋ …` (computed four at a time, by SIMD where
+    /// there is some: one pass over the index bits for four dimensions).
+    cache: [u32; 4],
 }
 
 impl Sobol {
@@ -109,6 +112,7 @@ impl Sobol {
             dim: 0,
             paths: 0,
             pad: None,
+            cache: [0; 4],
         }
     }
 
@@ -120,11 +124,19 @@ impl Sobol {
             return None;
         }
         self.dim += 1;
-        let sobol = parts::sobol_rev(self.shuffled, d);
-        // One nested (Owen) scrambling per dimension, keyed by the high half of `key`
-        // (distinct dimensions give distinct keys: the multiplier is odd).
-        let scramble = parts::hash((self.key >> 32) as u32 ^ d.wrapping_mul(0x9c8f_2d3b));
-        Some(parts::owen_scramble_rev(sobol, scramble).reverse_bits())
+        if d % 4 == 0 {
+            let sobol = parts::sobol_int4_rev(self.shuffled, d / 4);
+            // One nested (Owen) scrambling per dimension, keyed by the high half of
+            // `key` (distinct dimensions give distinct keys: the multiplier is odd).
+            let high = (self.key >> 32) as u32;
+            let keys: [u32; 4] =
+                std::array::from_fn(|k| high ^ (d + k as u32).wrapping_mul(0x9c8f_2d3b));
+            let scramble = parts::hash_int4(keys.into());
+            self.cache = parts::owen_scramble_int4_rev(sobol, scramble)
+                .reverse_bits()
+                .into();
+        }
+        Some(self.cache[(d % 4) as usize])
     }
 
     fn pad(&mut self) -> &mut Pcg64Mcg {

@@ -106,3 +106,24 @@ fn pseudo_batches_are_the_pcg_streams() {
     g.next_sample();
     assert_eq!(g.next_u64(), r.next_u64());
 }
+
+/// The four-at-a-time coordinates are the one-at-a-time ones: `parts::sobol_rev` under
+/// the same scrambling (Burley's construction, dimension by dimension).
+#[test]
+fn four_dimensions_at_once_are_each_dimension() {
+    let mut g = Generator::sobol(13, 100);
+    g.next_sample();
+    let mut p = g.for_path();
+    let Stream::Sobol(s) = &p.stream else {
+        unreachable!()
+    };
+    let (shuffled, high) = (s.shuffled, (s.key >> 32) as u32);
+    for d in 0..DIMENSIONS {
+        let one = parts::owen_scramble_rev(
+            parts::sobol_rev(shuffled, d),
+            parts::hash(high ^ d.wrapping_mul(0x9c8f_2d3b)),
+        )
+        .reverse_bits();
+        assert_eq!(p.next_u32(), one, "dimension {d}");
+    }
+}

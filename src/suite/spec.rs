@@ -116,7 +116,7 @@ fn is_pseudo(s: &Sampler) -> bool {
 }
 
 /// The fewest replicas a case under the Sobol sampler may have: its test has `R − 1`
-/// degrees of freedom, and with 3 the t quantile at α = 10⁻⁵ is already 47.
+/// degrees of freedom, and with 3 the t quantile at α = 10⁻⁵ is already 60.
 pub const MIN_SOBOL_REPLICAS: u32 = 4;
 
 /// The floating-point type of a scene's geometry.
