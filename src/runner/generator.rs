@@ -124,7 +124,7 @@ impl Sobol {
             return None;
         }
         self.dim += 1;
-        if d % 4 == 0 {
+        if d.is_multiple_of(4) {
             let sobol = parts::sobol_int4_rev(self.shuffled, d / 4);
             // One nested (Owen) scrambling per dimension, keyed by the high half of
             // `key` (distinct dimensions give distinct keys: the multiplier is odd).
