@@ -27,9 +27,10 @@ pub enum Sampler {
     #[default]
     Pseudo,
     /// Owen-scrambled Sobol points, one scrambling per replica: within a replica the
-    /// samples are dependent (that is the point: the error falls as fast as `N⁻¹` for
-    /// smooth integrands), so only the replicas' means are independent, and the interval
-    /// comes from their spread (Student t on `R − 1` degrees of freedom).
+    /// samples are dependent (that is the point: for a smooth integrand in `s`
+    /// dimensions the RMSE falls as `N^(−3/2) (log N)^((s−1)/2)`, Owen 1997), so only the
+    /// replicas' means are independent, and the interval comes from their spread
+    /// (Student t on `R − 1` degrees of freedom).
     Sobol,
 }
 
