@@ -168,3 +168,40 @@ fn the_binary_merges_shards_to_the_unsharded_report() {
         stderr(&o)
     );
 }
+
+/// Under the Sobol sampler too (each batch starts its replica's sequence at its first
+/// sample, whichever thread or shard samples it): `suites/rqmc.json` at 1/16 of its
+/// budget, merged from 3 shards, equals the unsharded run on 1 and 2 threads.
+#[test]
+fn quasi_random_shards_and_threads_change_nothing() {
+    let text = std::fs::read_to_string("suites/rqmc.json")
+        .unwrap()
+        .replace("1048576", "65536");
+    let s = ResolvedSuite::from_text(text, Path::new("rqmc.json")).unwrap();
+    let whole = report_json(&s, 2);
+    assert_eq!(
+        whole,
+        report_json(&s, 1),
+        "the thread count changed a number"
+    );
+    assert!(whole["cases"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|c| c["sampler"] == "sobol"));
+    let stop = AtomicBool::new(false);
+    let options = RunOptions {
+        seed: 5,
+        stop: &stop,
+        family: None,
+    };
+    let shards: Vec<ShardFile> = (0..3)
+        .map(|index| {
+            let f = run_shard(&s, Shard { index, count: 3 }, &options, &Quiet).unwrap();
+            serde_json::from_str(&serde_json::to_string(&f).unwrap()).unwrap()
+        })
+        .collect();
+    let (suite, run) = merge_shards(shards, None).unwrap();
+    let merged = without_timing(serde_json::to_value(Report::new(&suite, &run)).unwrap());
+    assert!(merged == whole, "3 shards merged to a different report");
+}
