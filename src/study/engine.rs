@@ -258,6 +258,20 @@ fn pool<'r>(replicas: impl Iterator<Item = &'r BatchTally>) -> Option<BatchTally
     pooled
 }
 
+/// Under the Sobol sampler, what a target error is measured on: per value, the replicas'
+/// means as one accumulator (its standard error `s_R/√R` is that of the estimate; the
+/// per-sample one, of dependent samples, overstates it by orders of magnitude).
+fn replica_means(replicas: &[Replica]) -> Vec<Accumulator> {
+    let tallies: Vec<&BatchTally> = replicas.iter().filter_map(|r| r.tally.as_ref()).collect();
+    let values = tallies.first().map_or(0, |t| t.values.len());
+    (0..values)
+        .map(|i| {
+            let means: Vec<f64> = tallies.iter().map(|t| t.values[i].mean()).collect();
+            Accumulator::from_slice(&means)
+        })
+        .collect()
+}
+
 /// Sensors of at most this many values (measurements × terms) keep each replica's values
 /// for the check that the replicas' variances agree.
 pub const REPLICA_CHECK_VALUES: usize = 16;
@@ -319,7 +333,9 @@ pub fn drive(
     let wants_pooled = matches!(job.budget, super::Budget::TargetRse { .. });
     let mut done = 0;
     let stopped = loop {
-        let pooled = if wants_pooled {
+        let pooled = if wants_pooled && plan.sampler == Sampler::Sobol {
+            replica_means(&replicas)
+        } else if wants_pooled {
             pool(replicas.iter().filter_map(|r| r.tally.as_ref()))
                 .map(|p| p.values)
                 .unwrap_or_default()

@@ -214,3 +214,36 @@ fn rqmc_error_slope_on_the_plane_under_a_disk() {
         }
     }
 }
+
+/// A target error under the Sobol sampler is measured on the replicas' means (the
+/// per-sample standard error of dependent samples overstates it): it stops as soon as
+/// that error is met, long before a pseudo-random run would (a fixed-seed measurement).
+#[test]
+fn rqmc_target_error_is_the_replicas() {
+    let budget = r#"{"target_rse": {"relative_std_error": 0.0001, "max_samples": 4194304}}"#;
+    let text = std::fs::read_to_string("suites/rqmc.json")
+        .unwrap()
+        .replace(r#"{"samples": 1048576}"#, budget);
+    let s = ResolvedSuite::from_text(text, Path::new("rqmc.json")).unwrap();
+    let out = outcomes(&s, s.suite.seed);
+    for o in &out {
+        let rse = o.std_error.unwrap() / o.estimate.unwrap();
+        println!(
+            "RQMC TARGET | {} | {} | {} samples, relative standard error {rse:.2e}",
+            o.case, o.sensor, o.samples
+        );
+        assert!(rse <= 1e-4, "{rse}");
+    }
+    let samples = |sampler: &str, sensor: &str| {
+        out.iter()
+            .find(|o| o.case.ends_with(sampler) && o.sensor == sensor)
+            .unwrap()
+            .samples
+    };
+    for sensor in ["radiance_meter", "pinhole"] {
+        assert!(
+            samples("sobol", sensor) < samples("pseudo", sensor),
+            "{sensor}"
+        );
+    }
+}
