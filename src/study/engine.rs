@@ -11,7 +11,7 @@
 use super::clock::cpu_timed;
 use super::{next_round, JobPlan, Stopped, StudyError};
 use crate::estimators::{sample_batch_until, BatchRecord, BatchTally, Estimate, Estimator};
-use crate::runner::{self, RunError, Tally};
+use crate::runner::{self, RunError, Sampler, Tally};
 use crate::scene::Scene;
 use crate::sensors::Sensor;
 use crate::stats::Accumulator;
@@ -122,6 +122,7 @@ impl Source for Live<'_> {
                         self.sensor,
                         self.estimator,
                         &plan.replica(r),
+                        plan.sampler,
                         b,
                         self.stop,
                     )
@@ -257,6 +258,20 @@ fn pool<'r>(replicas: impl Iterator<Item = &'r BatchTally>) -> Option<BatchTally
     pooled
 }
 
+/// Under the Sobol sampler, what a target error is measured on: per value, the replicas'
+/// means as one accumulator (its standard error `s_R/√R` is that of the estimate; the
+/// per-sample one, of dependent samples, overstates it by orders of magnitude).
+fn replica_means(replicas: &[Replica]) -> Vec<Accumulator> {
+    let tallies: Vec<&BatchTally> = replicas.iter().filter_map(|r| r.tally.as_ref()).collect();
+    let values = tallies.first().map_or(0, |t| t.values.len());
+    (0..values)
+        .map(|i| {
+            let means: Vec<f64> = tallies.iter().map(|t| t.values[i].mean()).collect();
+            Accumulator::from_slice(&means)
+        })
+        .collect()
+}
+
 /// Sensors of at most this many values (measurements × terms) keep each replica's values
 /// for the check that the replicas' variances agree.
 pub const REPLICA_CHECK_VALUES: usize = 16;
@@ -267,7 +282,7 @@ pub struct Sampled {
     /// Every replica pooled; `None` when nothing was sampled.
     pub pooled: Option<BatchTally>,
     /// Each replica's values (replica-major), when there are ≥ 2 replicas and at most
-    /// [`REPLICA_CHECK_VALUES`] values; empty otherwise.
+    /// [`REPLICA_CHECK_VALUES`] values or the Sobol sampler; empty otherwise.
     pub replica_values: Vec<Vec<Accumulator>>,
     pub samples: u64,
     /// Batches per replica in the last complete round.
@@ -318,7 +333,9 @@ pub fn drive(
     let wants_pooled = matches!(job.budget, super::Budget::TargetRse { .. });
     let mut done = 0;
     let stopped = loop {
-        let pooled = if wants_pooled {
+        let pooled = if wants_pooled && plan.sampler == Sampler::Sobol {
+            replica_means(&replicas)
+        } else if wants_pooled {
             pool(replicas.iter().filter_map(|r| r.tally.as_ref()))
                 .map(|p| p.values)
                 .unwrap_or_default()
@@ -349,11 +366,13 @@ pub fn drive(
     let samples = replicas.iter().map(|r| r.samples).sum();
     // Each replica's own values, for the check that their variances agree (a sensor of a
     // few measurements; a camera's pixels are judged on the pooled tally alone).
+    // Under the Sobol sampler the replicas' means are what the verdict tests: kept for
+    // every sensor.
     let replica_values = if replicas.len() >= 2
         && replicas.iter().all(|r| {
-            r.tally
-                .as_ref()
-                .is_some_and(|t| t.values.len() <= REPLICA_CHECK_VALUES)
+            r.tally.as_ref().is_some_and(|t| {
+                plan.sampler == Sampler::Sobol || t.values.len() <= REPLICA_CHECK_VALUES
+            })
         }) {
         replicas
             .iter()
