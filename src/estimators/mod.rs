@@ -36,7 +36,9 @@ pub use options::{Roulette, Skips, Survival, WalkOptions};
 pub use particle::ParticleTracer;
 pub use path::PathTracer;
 pub use planted::PlantedBug;
-pub use roulette::{ConstantSurvival, RussianRoulette, SurvivalRule, ThroughputSurvival};
+pub use roulette::{
+    ConstantSurvival, RussianRoulette, SurvivalRule, ThresholdSurvival, ThroughputSurvival,
+};
 pub use splats::Splats;
 pub use walk::{NextEvent, Walk};
 

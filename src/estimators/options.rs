@@ -1,7 +1,7 @@
 //! What an estimator may skip because the scene does not need it, each switchable off
 //! (to show that the estimate does not change and to measure the speed-up).
 
-use super::roulette::{ConstantSurvival, RussianRoulette, ThroughputSurvival};
+use super::roulette::{ConstantSurvival, RussianRoulette, ThresholdSurvival, ThroughputSurvival};
 use super::walk::Walk;
 use serde::Serialize;
 
@@ -57,19 +57,27 @@ pub enum Roulette {
 }
 
 fn default_start_depth() -> usize {
-    3
+    RussianRoulette::DEFAULT_START_DEPTH
 }
 
-/// A survival rule: `q = min(1, β)` (finite variance), or a constant `q ∈ (0, 1]` (whose
-/// variance is infinite in a furnace of albedo `ρ` when `q ≤ ρ²`).
-#[derive(
-    Clone, Copy, Debug, Default, PartialEq, serde::Deserialize, Serialize, schemars::JsonSchema,
-)]
+/// A survival rule: `q = min(1, β)` or `q = min(1, β/t)` (the default, `t = 0.1`; both
+/// finite variance), or a constant `q ∈ (0, 1]` (whose variance is infinite in a furnace
+/// of albedo `ρ` when `q ≤ ρ²`).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Deserialize, Serialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum Survival {
-    #[default]
+    /// `q = min(1, β)`.
     Throughput,
     Constant(f64),
+    /// `q = min(1, β/t)` with `t ∈ (0, 1]` (see [`ThresholdSurvival`]).
+    Threshold(f64),
+}
+
+impl Default for Survival {
+    /// The default rule's, `q = min(1, β/0.1)`.
+    fn default() -> Self {
+        Survival::Threshold(RussianRoulette::DEFAULT_THRESHOLD)
+    }
 }
 
 impl Roulette {
@@ -85,6 +93,13 @@ impl Roulette {
                 start_depth,
                 survival: Survival::Constant(q),
             } => Some(RussianRoulette::new(start_depth, ConstantSurvival { q })),
+            Roulette::On {
+                start_depth,
+                survival: Survival::Threshold(threshold),
+            } => Some(RussianRoulette::new(
+                start_depth,
+                ThresholdSurvival { threshold },
+            )),
         }
     }
 
@@ -96,6 +111,12 @@ impl Roulette {
                 ..
             } if !(q > 0.0 && q <= 1.0) => {
                 Err(("on", format!("survival constant {q} is outside (0, 1]")))
+            }
+            Roulette::On {
+                survival: Survival::Threshold(t),
+                ..
+            } if !(t > 0.0 && t <= 1.0) => {
+                Err(("on", format!("survival threshold {t} is outside (0, 1]")))
             }
             _ => Ok(()),
         }

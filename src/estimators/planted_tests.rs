@@ -49,16 +49,23 @@ fn furnace_bugs() {
     caught(z(s, &meter, &RouletteNotDivided::new(), 5_000, exact));
     caught(z(s, &meter, &EmissionCountedTwice::new(), 5_000, exact));
     let limited: f64 = (0..=3).map(|k| f.bounce(k)).sum();
+    // The correct sibling: within 3 bounces at ρ = 0.6 the throughput stays ≥ 0.216, above
+    // the default roulette's threshold 0.1, so no path is played and every sample is the
+    // exact sum (standard error 0): the test is |mean − exact| < 4.5 σ̂, or within
+    // rounding when σ̂ = 0.
+    let r = estimate(
+        s,
+        &meter,
+        &PathTracer::bsdf().with_max_depth(Some(3)),
+        &Plan::new(21, 5_000),
+    )
+    .unwrap();
+    let a = r.measurement(0);
     assert!(
-        z(
-            s,
-            &meter,
-            &PathTracer::bsdf().with_max_depth(Some(3)),
-            5_000,
-            limited
-        )
-        .abs()
-            < 4.5
+        (a.mean() - limited).abs() < (4.5 * a.std_error()).max(1e-12 * limited),
+        "{} ± {} vs {limited}",
+        a.mean(),
+        a.std_error()
     );
     caught(z(s, &meter, &DepthOffByOne::new(), 5_000, limited));
 }

@@ -3,9 +3,19 @@
 //! probability `q` and its weight is divided by `q`, which keeps it unbiased.
 //!
 //! Variance: in a furnace of albedo `ρ` each survived step multiplies the second moment
-//! by `ρ²/q`; a rule with `q ≤ ρ²` makes it infinite. The default rule, `q = min(1, β)`
-//! with `β` the path throughput relative to its start weight (pbrt-v4, §13.1.6), keeps it
-//! finite: after a survival `β/q = 1`, so each step multiplies by `ρ²/ρ = ρ < 1`.
+//! by `ρ²/q`; a rule with `q ≤ ρ²` makes it infinite. Both throughput rules keep it
+//! finite: `q = min(1, β)` (pbrt-v4, §13.1.6; `β` the path throughput relative to its
+//! start weight) and the default, `q = min(1, β/t)` with `t = 0.1` from the first bounce
+//! ([`ThresholdSurvival`]). Once the throughput is below `t` a survivor leaves with
+//! `β/q = t`, so each step multiplies the second moment by `ρ²/ρ = ρ < 1`; before that
+//! `q = 1` and each bounce's factor is at most the albedo (≤ 1): in every scene furnace
+//! has (diffuse albedo < 1, or a closed all-albedo-1 scene refused as endless) the
+//! second moment is finite. Why the default (measured with
+//! `scripts/side_by_side/roulette_scan.py`): in the furnace sphere at ρ = 0.5 and 0.9 it
+//! is 18–27× and 26–38× as efficient (`1/(σ² t)`) as `q = min(1, β)` from bounce 3, for
+//! 1.7× and 2.9× the CPU time a path (the survivors keep weight `t`, not 1: far smaller
+//! and less skewed values for a few more bounces); under a disk light over a plane (paths
+//! rarely get below `t`) it is the same.
 
 use super::estimate::Diagnostic;
 use crate::scene::Scene;
@@ -24,7 +34,7 @@ pub trait SurvivalRule: Send + Sync + Debug {
     fn name(&self) -> String;
 }
 
-/// `q = min(1, β)`: the default, finite variance whenever every per-bounce factor is < 1.
+/// `q = min(1, β)`: finite variance whenever every per-bounce factor is < 1.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct ThroughputSurvival;
 
@@ -37,6 +47,30 @@ impl SurvivalRule for ThroughputSurvival {
     }
     fn name(&self) -> String {
         "q = min(1, β)".into()
+    }
+}
+
+/// `q = min(1, β/t)`: a weight window with a constant expected contribution (Vorba &
+/// Křivánek, "Adjoint-Driven Russian Roulette and Splitting", SIGGRAPH 2016, with the
+/// adjoint taken constant): a path is played only once its throughput falls below `t`,
+/// and a survivor keeps weight `t`, not 1, so the estimator's largest values (and its
+/// skewness) stay small. In a furnace of factor `f` it settles at `q = f` with the
+/// survivors at weight `t`: each step multiplies the second moment by `f²/f = f < 1`.
+#[derive(Clone, Copy, Debug)]
+pub struct ThresholdSurvival {
+    /// The throughput `t ∈ (0, 1]` below which roulette is played (`t = 1`: `q = min(1, β)`).
+    pub threshold: f64,
+}
+
+impl SurvivalRule for ThresholdSurvival {
+    fn survival(&self, throughput: f64, _depth: usize) -> f64 {
+        (throughput / self.threshold).clamp(0.0, 1.0)
+    }
+    fn steady_survival(&self, factor: f64) -> f64 {
+        factor.min(1.0)
+    }
+    fn name(&self) -> String {
+        format!("q = min(1, β/{})", self.threshold)
     }
 }
 
@@ -67,15 +101,23 @@ pub struct RussianRoulette {
 }
 
 impl Default for RussianRoulette {
+    /// `q = min(1, β/0.1)` from the first bounce (see the module docs).
     fn default() -> Self {
-        Self {
-            start_depth: 3,
-            rule: Arc::new(ThroughputSurvival),
-        }
+        Self::new(
+            Self::DEFAULT_START_DEPTH,
+            ThresholdSurvival {
+                threshold: Self::DEFAULT_THRESHOLD,
+            },
+        )
     }
 }
 
 impl RussianRoulette {
+    /// The default rule's first bounce.
+    pub const DEFAULT_START_DEPTH: usize = 1;
+    /// The default rule's throughput threshold `t` of `q = min(1, β/t)`.
+    pub const DEFAULT_THRESHOLD: f64 = 0.1;
+
     pub fn new(start_depth: usize, rule: impl SurvivalRule + 'static) -> Self {
         Self {
             start_depth,
@@ -135,5 +177,25 @@ mod tests {
         assert!(RussianRoulette::new(0, ConstantSurvival { q: 0.5 })
             .diagnose(s)
             .is_some());
+    }
+
+    #[test]
+    fn threshold_rule_plays_only_below_the_threshold_and_is_finite_up_to_albedo_one() {
+        let r = ThresholdSurvival { threshold: 0.1 };
+        assert_eq!(r.survival(0.5, 7), 1.0);
+        assert_eq!(r.survival(0.1, 7), 1.0);
+        assert!((r.survival(0.05, 7) - 0.5).abs() < 1e-15);
+        assert_eq!(r.survival(0.0, 7), 0.0);
+        // Finite variance for every albedo below 1 (steady q = ρ > ρ²) …
+        for rho in [0.1, 0.5, 0.9, 0.99, 0.999] {
+            let f = furnace_sphere(1.0, 1.0, rho).unwrap();
+            assert_eq!(
+                RussianRoulette::default().diagnose(f.scene()),
+                None,
+                "ρ = {rho}"
+            );
+        }
+        // … and a lossless furnace never lets a path go (q = 1 at β = 1): endless.
+        assert_eq!(r.steady_survival(1.0), 1.0);
     }
 }

@@ -216,6 +216,8 @@ fn roulette_rules_are_unbiased_and_diagnosed() {
     for rr in [
         RussianRoulette::new(0, ConstantSurvival { q: 0.8 }),
         RussianRoulette::new(1, ThroughputSurvival),
+        RussianRoulette::new(0, ThresholdSurvival { threshold: 0.3 }),
+        RussianRoulette::default(),
     ] {
         let pt = PathTracer::bsdf().with_roulette(Some(rr));
         let e = estimate(f.scene(), &meter, &pt, &Plan::new(13, 20_000)).unwrap();

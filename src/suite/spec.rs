@@ -85,7 +85,7 @@ pub struct Case {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sensitivity: Option<Sensitivity>,
     /// Russian roulette for every estimator of the case (by default each estimator's own:
-    /// from bounce 3 with `q = min(1, β)`); `"off"`, or when and how paths survive.
+    /// from bounce 1 with `q = min(1, β/0.1)`); `"off"`, or when and how paths survive.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub roulette: Option<Roulette>,
     /// Every estimator of the case stops after this many bounces, in [0, 64]; it then

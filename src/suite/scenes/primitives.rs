@@ -267,7 +267,7 @@ impl SceneRecipe for CustomScene {
             }
         }
         // A closed enclosure that keeps all its light has an infinite answer, and a walk
-        // in it never ends (the default roulette q = min(1, β) keeps every path of β = 1).
+        // in it never ends (the default roulette q = min(1, β/0.1) keeps every path of β = 1).
         let lossless = |m: &MaterialSpec| match m {
             MaterialSpec::Black => false,
             MaterialSpec::Lambertian { albedo }
