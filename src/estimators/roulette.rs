@@ -15,7 +15,9 @@
 //! is 18–27× and 26–38× as efficient (`1/(σ² t)`) as `q = min(1, β)` from bounce 3, for
 //! 1.7× and 2.9× the CPU time a path (the survivors keep weight `t`, not 1: far smaller
 //! and less skewed values for a few more bounces); under a disk light over a plane (paths
-//! rarely get below `t`) it is the same.
+//! rarely get below `t`) it is the same. Light tracing with connections, whose variance
+//! is mostly the connections', gains less: `particle_connect` to a 1×1 camera in the
+//! furnace sphere is 0.7× as efficient at ρ = 0.5 and 1.3× at ρ = 0.9.
 
 use super::estimate::Diagnostic;
 use crate::scene::Scene;
