@@ -22,6 +22,7 @@ use std::time::Duration;
 
 /// Three path tracers in a furnace sphere, 25 000 samples: a gate claiming 5 % passes.
 const SPHERE: &str = include_str!("bench/sphere.json");
+const DISK: &str = include_str!("bench/disk.json");
 
 /// Repeats per benchmark (the CLI's default).
 const REPEATS: u32 = 5;
@@ -185,10 +186,12 @@ fn a_planted_slowdown_is_flagged_slower() {
 #[test]
 fn a_planted_one_percent_bias_changes_the_estimate_though_its_gate_passes() {
     let _cores = cores();
-    let biased = with("planted_pdf_off_by_1_percent");
+    // Under a disk light, not in the furnace sphere: see bench/disk.json.
+    let biased = DISK.replace("\"path_bsdf\",", "\"planted_pdf_off_by_1_percent\",");
+    assert_ne!(biased, DISK);
     let mut gate_passed = Vec::new();
     for s in 1..=4 {
-        let base = bench(SPHERE, s, "base");
+        let base = bench(DISK, s, "base");
         let new = bench(&biased, s, "biased");
         let own = new
             .jobs

@@ -92,8 +92,13 @@ fn planted_bugs_fail_the_run_and_the_report_says_why() {
     for c in &failed {
         assert_eq!(c["planted"], true, "{c}");
         assert!(c["estimator"].as_str().unwrap().starts_with("planted_"));
+        // A rejection by so many standard errors, or, for an estimator with no variance
+        // (the depth-limit case: within 3 bounces at ρ = 0.6 the throughput stays above
+        // the default roulette's threshold, so every sample is the same), by its value.
+        let why = c["reason"].as_str().unwrap();
         assert!(
-            c["reason"].as_str().unwrap().contains("standard errors"),
+            why.contains("standard errors")
+                || (c["variance"] == 0.0 && why.contains("zero-variance estimator")),
             "{c}"
         );
     }
