@@ -4,8 +4,8 @@
 //! **False positives.** Every test of a correct estimator in this binary (closed-form
 //! gates, comparisons of adjoint twins, the calibration's KS test, the integration
 //! test's gate) runs at the per-test level `α = 1 − (1 − α_F)^(1/G)` (Šidák) with the
-//! family-wise `α_F = 1e-2` and `G = GATE_BOUND = 200` ≥ the number of such tests
-//! (counted by `family::the_family_fits_its_bound`): `α ≈ 5.0e-5` per gate, so a
+//! family-wise `α_F = 1e-2` and `G = GATE_BOUND = 220` ≥ the number of such tests
+//! (counted by `family::the_family_fits_its_bound`): `α ≈ 4.6e-5` per gate, so a
 //! correct library fails this binary with probability at most 1e-2 (Šidák's bound
 //! holds for independent tests, and the gates use independent streams). Within a
 //! gate, Holm's procedure controls the family of its measurements and bounce terms at
@@ -30,10 +30,10 @@
 use furnace::stats::sidak_alpha;
 
 pub const FAMILY_ALPHA: f64 = 1e-2;
-pub const GATE_BOUND: usize = 200;
+pub const GATE_BOUND: usize = 220;
 pub const RELATIVE_BIAS: f64 = 0.01;
 pub const POWER: f64 = 0.9;
-pub const PILOT: u64 = 20_000;
+pub const PILOT: u64 = 10_000;
 pub const MAX_SAMPLES: u64 = 40_000_000;
 /// At least one batch, and for the estimators the pilot finds exact (zero variance)
 /// enough equal samples for the verdict to call them exact: `ln(1/α')/ε` with ε = 1e-3

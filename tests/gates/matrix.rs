@@ -222,6 +222,10 @@ fn fingerprint(case: &Case, e: &dyn Estimator) -> Vec<[u64; 3]> {
 /// judged by the t test (see [`gate_with_sibling`]).
 const TWIN_FLOOR_FACTOR: u64 = 8;
 
+/// Samples of the planted twin's pilot: enough for its skewness to show (it only sets a
+/// floor, never the power).
+const TWIN_PILOT: u64 = 8_192;
+
 pub fn gate_with_sibling(
     case: &Case,
     label: &str,
@@ -261,7 +265,7 @@ pub fn gate_with_sibling(
         &case.scene,
         twin_sensor,
         twin_estimator,
-        &Plan::new(twin_seed, budget::PILOT),
+        &Plan::new(twin_seed, TWIN_PILOT),
     )
     .unwrap();
     let twin_needs =

@@ -82,6 +82,12 @@ fn outcomes(suite: &ResolvedSuite, seed: u64) -> Vec<CaseOutcome> {
 const SEEDS: u64 = 400;
 /// 16 replicas × 512 samples.
 const SAMPLES: u64 = 8192;
+/// 16 replicas × 128 samples in the ρ = 0.9 furnace, whose paths are long (about 30
+/// bounces under the default roulette, so past the Sobol dimensions into the padding):
+/// a quarter of the direct cases' budget keeps its cost near theirs, and its relative
+/// standard error per seed (about 0.2 %) still puts the planted 1 % bias 4–5 standard
+/// errors off, so the KS test over 400 seeds rejects it.
+const FURNACE_SAMPLES: u64 = 2048;
 
 fn ks_p(p: &[f64]) -> f64 {
     ks_uniform(p).unwrap().p_value
@@ -104,7 +110,7 @@ fn rqmc_p_values_are_calibrated_and_the_calibration_can_fail() {
         &[FURNACE_METER],
         &["path_nee", "planted_pdf_off_by_1_percent"],
         "",
-        SAMPLES,
+        FURNACE_SAMPLES,
     );
     // p-values per job: [direct meter, direct camera, furnace meter, furnace planted].
     let mut p = vec![Vec::new(); 4];
@@ -132,12 +138,13 @@ fn rqmc_p_values_are_calibrated_and_the_calibration_can_fail() {
         "direct, 1×1 camera",
         "furnace sphere ρ = 0.9, radiance meter",
     ];
-    for (name, p) in names.iter().zip(&p) {
+    let budgets = [SAMPLES, SAMPLES, FURNACE_SAMPLES];
+    for ((name, p), samples) in names.iter().zip(&p).zip(budgets) {
         let ks = ks_uniform(p).unwrap();
         let low = p.iter().filter(|&&x| x < 0.05).count();
         println!(
             "RQMC CALIBRATION | path_nee {name}, {SEEDS} seeds × 16 replicas × {} | KS D = {:.4}, p = {:.3e} (α = {a:.2e}) | {low} of {SEEDS} p-values < 0.05",
-            SAMPLES / 16,
+            samples / 16,
             ks.statistic,
             ks.p_value
         );
