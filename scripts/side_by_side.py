@@ -32,7 +32,8 @@ median over the repetitions of the figure (ratios taken within a repetition).
 --roulette '{"on": {"start_depth": 3, "survival": "throughput"}}' runs furnace with that
 roulette instead of its default (e.g. the rule before the default changed).
 --sampler sobol puts `"sampler": "sobol"` on every furnace case (randomized quasi-Monte
-Carlo; needs a furnace that has that case option).
+Carlo): furnace's t(1e-3) is then read off its convergence curve (see furnace_side_rqmc),
+not computed from a per-sample σ, which says nothing of an RQMC error.
 
 Exit status: 0 done; 1 a measurement failed; 2 bad arguments or no furnace binary; 3
 Mitsuba 3 is not installed (or its LLVM variant cannot start).
@@ -55,6 +56,12 @@ import rows as R  # noqa: E402
 WORK = os.path.join(ROOT, "target", "side_by_side")
 PILOT = 1 << 14
 EPS = 1e-3
+# Replicas of an RQMC case: the interval is Student's t over their means (R − 1 dof).
+RQMC_REPLICAS = 16
+# An RQMC run: 2^16 samples per replica (one Sobol block) in batches of 64, so the curve
+# has points from 64 to 65 536 samples per replica.
+RQMC_PER_REPLICA = 1 << 16
+RQMC_BATCH = 64
 
 
 def die(code, msg):
@@ -91,7 +98,7 @@ def check_mitsuba(python, variant):
     return p.stdout.strip()
 
 
-def run_furnace(binary, row, budgets, seed, sampler, roulette, tag):
+def run_furnace(binary, row, budgets, seed, sampler, roulette, tag, batch_size=None):
     """One furnace process on a suite of one case per estimator; -> (jobs, rusage CPU)."""
     d = os.path.join(WORK, tag)
     os.makedirs(d, exist_ok=True)
@@ -99,9 +106,12 @@ def run_furnace(binary, row, budgets, seed, sampler, roulette, tag):
     for est, n in budgets.items():
         c = {"name": est, "scene": row.furnace_scene(),
              "sensors": [row.furnace_sensor()], "estimators": [est],
-             "budget": {"samples": n}, "alpha": 1e-4}
+             "budget": n if isinstance(n, dict) else {"samples": n}, "alpha": 1e-4}
         if sampler:
             c["sampler"] = sampler
+            c["replicas"] = RQMC_REPLICAS
+        if batch_size:
+            c["batch_size"] = batch_size
         if roulette is not None:
             c["roulette"] = roulette
         cases.append(c)
@@ -124,7 +134,49 @@ def run_furnace(binary, row, budgets, seed, sampler, roulette, tag):
     return jobs, ru.ru_utime + ru.ru_stime
 
 
+def furnace_side_rqmc(binary, row, seed, roulette, tag):
+    """Under RQMC the per-sample σ says nothing of the error (the samples of a replica are
+    not independent), so t(1e-3) is read off the convergence curve: batches of
+    `RQMC_BATCH` samples, the curve's points at 1, 2, 4, … batches per replica give the
+    RMSE of one replica's estimate over the `RQMC_REPLICAS` replicas (against the closed
+    form) and its CPU time; the pooled estimate's relative error is that RMSE over √R, and
+    t(1e-3) the CPU time of all R replicas where it first reaches 1e-3 (interpolated in
+    log–log between curve points; an upper bound when the first point is already below)."""
+    budget = {"samples": RQMC_REPLICAS * RQMC_PER_REPLICA}
+    jobs, _ = run_furnace(binary, row, {e: budget for e in row.family}, seed, "sobol",
+                          roulette, tag, batch_size=RQMC_BATCH)
+    out = {}
+    for e, j in jobs.items():
+        if j["verdict"] == "not_applicable" or not j.get("std_error"):
+            continue
+        exp = j["expected"]
+        r = j["replicas"]
+        pts = [(p["seconds"] * r, p["relative_rmse"] / math.sqrt(r), p["samples"] * r)
+               for p in j["curve"] if p.get("relative_rmse")]
+        t, bound = None, False
+        for k, (sec, err, _) in enumerate(pts):
+            if err <= EPS:
+                if k == 0:
+                    t, bound = sec, True
+                else:
+                    (s0, e0, _), (s1, e1) = pts[k - 1], (sec, err)
+                    f = math.log(e0 / EPS) / math.log(e0 / e1) if e0 > e1 else 1.0
+                    t = math.exp(math.log(s0) + f * (math.log(s1) - math.log(s0)))
+                break
+        # The per-sample σ a pseudo-random run would need for this run's error.
+        sigma = j["std_error"] * math.sqrt(j["samples"])
+        out[e] = {"sigma": sigma, "rate": 1.0 / j["time_per_sample"],
+                  "samples": j["samples"], "estimate": j["estimate"],
+                  "std_error": j["std_error"], "verdict": j["verdict"],
+                  "rse": j["std_error"] / abs(exp), "t3": t, "t3_upper_bound": bound,
+                  "slope": (j.get("convergence") or {}).get("slope"),
+                  "z": (j["estimate"] - exp) / j["std_error"]}
+    return out
+
+
 def furnace_side(binary, row, seed, tmin, sampler, roulette, tag):
+    if sampler == "sobol":
+        return furnace_side_rqmc(binary, row, seed, roulette, tag)
     pilot, _ = run_furnace(binary, row, {e: PILOT for e in row.family}, seed, sampler,
                            roulette, tag + "-pilot")
     budgets = {}
@@ -169,6 +221,14 @@ def t3(sigma, expected, rate):
     return (sigma / (EPS * abs(expected))) ** 2 / rate
 
 
+def furnace_t3(f, row):
+    """t(1e-3) of a furnace measurement: measured directly under RQMC, from σ and the
+    rate otherwise."""
+    if "rse" in f:
+        return f["t3"]
+    return t3(f["sigma"], row.expected, f["rate"])
+
+
 def fmt(x, d=3):
     if x is None:
         return "–"
@@ -176,6 +236,8 @@ def fmt(x, d=3):
 
 
 def fmt_t(s):
+    if s is None:
+        return "–"
     if s < 1:
         return "%.0f ms" % (s * 1e3)
     if s < 120:
@@ -208,19 +270,19 @@ def table(results, variant):
             sm = median([m["sigma"] for _, m in got])
             rf = median([f["rate"] for f, _ in got])
             rm = median([m["paths_per_cpu_s"] for _, m in got])
-            tf = median([t3(f["sigma"], row.expected, f["rate"]) for f, _ in got])
+            tf = median([furnace_t3(f, row) for f, _ in got])
             tm = median([t3(m["sigma"], row.expected, m["paths_per_cpu_s"]) for _, m in got])
             rr = median([f["rate"] / m["paths_per_cpu_s"] for f, m in got])
-            tr = median([t3(f["sigma"], row.expected, f["rate"])
+            tr = median([furnace_t3(f, row)
                          / t3(m["sigma"], row.expected, m["paths_per_cpu_s"])
-                         for f, m in got])
+                         for f, m in got if furnace_t3(f, row) is not None])
             zs = "/".join("%+.1f" % f["z"] if f["z"] is not None else "–" for f, _ in got)
             zm = "/".join("%+.1f" % m["z"] if m.get("z") is not None else "–"
                           for _, m in got)
             cells[e] = (sf, sm, rf, rm, rr, tf, tm, tr, zs, zm)
         if not cells:
             continue
-        b = min(cells, key=lambda e: cells[e][7])
+        b = min(cells, key=lambda e: math.inf if cells[e][7] is None else cells[e][7])
         best[row.name] = (b, cells[b][7])
         for e, (sf, sm, rf, rm, rr, tf, tm, tr, zs, zm) in cells.items():
             mark = " **best**" if e == b else ""

@@ -11,9 +11,11 @@
 //! skewness/√N ≈ 0.01).
 //!
 //! Siblings (the same KS test on the same seeds must reject):
-//! - a slightly biased estimator, `planted::PdfOffByFactor` with the pdf 1% too large
-//!   (a bias of about −0.7% of `L`, ~1.2 standard errors at N = 4096): its p-values pile
-//!   up near 0;
+//! - a slightly biased estimator, `planted::PdfOffByFactor` with the pdf 0.2% too large
+//!   (about two standard errors at N = 4096 under the default roulette, `q = min(1,
+//!   β/0.1)` from bounce 1, whose σ is a fifth of the old rule's: 433 of 1000 p-values
+//!   fall below 0.05; the 1% of the old rule's time is now rejected at every seed): its
+//!   p-values pile up near 0;
 //! - the right estimator judged by a wrong test: the t statistic with the variance
 //!   underestimated by half (as a batch-means error that counted each batch twice), so
 //!   its p-values are too small.
@@ -73,11 +75,11 @@ fn p_values_of_a_correct_estimator_are_uniform_and_the_calibration_can_fail() {
         "the gate's p-values are not uniform: {uniform:?}"
     );
 
-    let biased = p_values(&PdfOffByFactor::on(PathTracer::bsdf()).with_factor(1.01));
+    let biased = p_values(&PdfOffByFactor::on(PathTracer::bsdf()).with_factor(1.002));
     let pb: Vec<f64> = biased.iter().map(|x| x.0).collect();
     let kb = ks(&pb);
     println!(
-        "CALIBRATION | sibling PdfOffByFactor(1.01) | KS D = {:.4}, p = {:.3e} | {} of {SEEDS} p-values < 0.05",
+        "CALIBRATION | sibling PdfOffByFactor(1.002) | KS D = {:.4}, p = {:.3e} | {} of {SEEDS} p-values < 0.05",
         kb.statistic,
         kb.p_value,
         pb.iter().filter(|&&x| x < 0.05).count()
