@@ -3,7 +3,8 @@
 //! per-path stream rule (`rng.for_path()`), the same sensor-ray sampling, the same
 //! BSDF sampling (cosine-weighted by the concentric map, Shirley & Chiu 1997, in the
 //! frame of Duff et al., JCGT 2017), the same light sampling (uniform by area on the
-//! one emitter) and the same roulette (`q = min(1, β/β₀)` from bounce 3): the same
+//! one emitter) and the same roulette (the library's default, `q = min(1, β/t)` from
+//! [`START_DEPTH`], [`THRESHOLD`]): the same
 //! estimator, so the same mean and σ, without traits, splats or scene loops.
 //!
 //! What a floor knows and the library cannot: its scene has one emitter (no selection
@@ -16,6 +17,11 @@ use furnace::Generator;
 use glam::DVec3;
 use rand::RngExt;
 use std::f64::consts::{FRAC_1_PI, FRAC_PI_4, PI, TAU};
+
+/// The library's default roulette: played from this bounce on…
+const START_DEPTH: usize = furnace::estimators::RussianRoulette::DEFAULT_START_DEPTH;
+/// …with survival `q = min(1, β/THRESHOLD)`.
+const THRESHOLD: f64 = furnace::estimators::RussianRoulette::DEFAULT_THRESHOLD;
 use std::hint::black_box;
 
 /// Sum and sum of squares of per-path values.
@@ -173,8 +179,8 @@ impl Furnace {
             d = to_world(n, cosine(&mut r));
             beta *= self.rho;
             depth += 1;
-            if depth >= 3 {
-                let q = beta.min(1.0);
+            if depth >= START_DEPTH {
+                let q = (beta / THRESHOLD).min(1.0);
                 if u01(&mut r) >= q {
                     break;
                 }
