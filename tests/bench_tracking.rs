@@ -20,7 +20,7 @@ use std::path::Path;
 use std::sync::atomic::AtomicBool;
 use std::time::Duration;
 
-/// Three path tracers in a furnace sphere, 25 000 samples: a gate claiming 5 % passes.
+/// Three path tracers in a furnace sphere, 100 000 samples a job.
 const SPHERE: &str = include_str!("bench/sphere.json");
 const DISK: &str = include_str!("bench/disk.json");
 
@@ -278,7 +278,7 @@ fn the_reader_skips_torn_and_partial_runs_and_keeps_earlier_lines() {
 
 /// The bench suite with a larger budget, so that a signal arrives mid-run.
 fn long_suite() -> String {
-    SPHERE.replace("\"samples\": 25000", "\"samples\": 4000000")
+    SPHERE.replace("\"samples\": 100000", "\"samples\": 4000000")
 }
 
 /// Ctrl-C (SIGINT) in the middle of `furnace bench` records nothing (exit 130), and a kill

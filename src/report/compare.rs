@@ -32,7 +32,7 @@ pub struct CompareOptions {
     pub alpha: f64,
     /// The relative standard deviation by which a whole run's times may be off on a
     /// shared machine (a change of load between two runs, which the repeats of one run
-    /// cannot see): added to each run's `Var(ln t̄)` as `drift²`.
+    /// cannot see): added to each run's `Var(ln t̃)` as `drift²`.
     pub drift: f64,
     /// Compare runs timed on different machines (with a warning).
     pub across_machines: bool,
@@ -138,7 +138,7 @@ pub enum CompareError {
 }
 
 /// The method statement `compare.md` gives.
-pub const METHOD: &str = "Efficiency is `1/(σ² t)`: σ² the per-sample variance of the pooled samples of all repeats, t the CPU seconds per sample (the sampling threads', `CLOCK_THREAD_CPUTIME_ID`) averaged over the K timing repeats. The ratio's interval is a delta method on the log scale: `Var(ln s²) ≈ (g₂ + 3 − (n−3)/(n−1))/n` from the samples' fourth moment (g₂ the excess kurtosis), `Var(ln t̄) = s_t²/(K t̄²)` from the repeats plus `drift²` for a change of the machine's load between runs (which the repeats cannot see; `--drift`, 5 % by default), summed over both runs (when both drew the same samples, from one seed, to the last bit, the variance ratio is exactly 1 and only the time terms remain), with Student's t at Satterthwaite's degrees of freedom, at level `1 − α/m` over the m jobs (Bonferroni). A job is slower when the whole interval is below 1/threshold, faster when it is above the threshold. The estimates are compared by Welch's t test, Holm-corrected over the jobs at family-wise α; a rejection is an estimate change, whatever the efficiency.";
+pub const METHOD: &str = "Efficiency is `1/(σ² t)`: σ² the per-sample variance of the pooled samples of all repeats, t the CPU seconds per sample (the sampling threads', `CLOCK_THREAD_CPUTIME_ID`), the median over the K timing repeats (a repeat slowed by the machine's load does not move it). The ratio's interval is a delta method on the log scale: `Var(ln s²) ≈ (g₂ + 3 − (n−3)/(n−1))/n` from the samples' fourth moment (g₂ the excess kurtosis), `Var(ln t̃) ≈ (π/2) s_t²/(K t̃²)` from the repeats (s_t = 1.4826 MAD) plus `drift²` for a change of the machine's load between runs (which the repeats cannot see; `--drift`, 5 % by default), summed over both runs (when both drew the same samples, from one seed, to the last bit, the variance ratio is exactly 1 and only the time terms remain), with Student's t at Satterthwaite's degrees of freedom, at level `1 − α/m` over the m jobs (Bonferroni). A job is slower when the whole interval is below 1/threshold, faster when it is above the threshold. The estimates are compared by Welch's t test, Holm-corrected over the jobs at family-wise α; a rejection is an estimate change, whatever the efficiency.";
 
 /// Compares `new` with `base` job by job.
 pub fn compare(

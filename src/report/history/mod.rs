@@ -3,10 +3,11 @@
 //!
 //! A run of `K` repeats (the suite's seed, then `K − 1` seeds of their own) is pooled per
 //! job: the estimate and the per-sample variance `σ²` over all `K·N` samples, the CPU
-//! time per sample `t` as the mean of the `K` repeats' with their spread. Efficiency is
+//! time per sample `t` as the median of the `K` repeats' with their robust spread (a
+//! repeat slowed by the machine's load does not move it). Efficiency is
 //! `1/(σ² t)` (Veach 1997, §2.4.3). Its interval is a delta-method one on the log scale:
 //! `Var(ln s²) ≈ (g₂ + 3 − (n−3)/(n−1))/n` from the fourth moment (`g₂` the excess
-//! kurtosis; Casella & Berger 2002, ex. 5.8 for `Var s²`), `Var(ln t̄) ≈ s_t²/(K t̄²)`,
+//! kurtosis; Casella & Berger 2002, ex. 5.8 for `Var s²`), `Var(ln t̃) ≈ (π/2) s_t²/(K t̃²)`,
 //! Student's t with Satterthwaite's degrees of freedom (the variance term's are `≈ ∞`).
 //!
 //! The file survives a crash or a full disk: a run's lines go out in one `write` to a
@@ -95,9 +96,10 @@ pub struct JobStats {
     pub variance_interval: Option<[f64; 2]>,
     /// `Var(ln s²)` by the delta method (what a comparison combines).
     pub log_variance_var: f64,
-    /// Mean over the repeats of the CPU seconds per sample.
+    /// Median over the repeats of the CPU seconds per sample.
     pub time_per_sample: f64,
-    /// Standard deviation of the repeats' CPU seconds per sample.
+    /// The repeats' spread around it: `1.4826 · MAD` (the standard deviation for normal
+    /// timings), or their standard deviation when the MAD is 0.
     pub time_spread: f64,
     /// Each repeat's CPU seconds per sample.
     pub times: Vec<f64>,
@@ -115,14 +117,19 @@ impl JobStats {
         )
     }
 
-    /// `Var(ln t̄)` and its degrees of freedom `K − 1` (infinite variance with one repeat).
+    /// `Var(ln t̃)` of the median time and its degrees of freedom `K − 1` (infinite
+    /// variance with one repeat): the median of `K` normal values has variance
+    /// `≈ (π/2) σ²/K` (Kendall & Stuart, *The Advanced Theory of Statistics* I, §10.10).
     pub fn log_time_var(&self) -> (f64, f64) {
         let k = self.times.len();
         if k < 2 || self.time_per_sample <= 0.0 {
             return (f64::INFINITY, 1.0);
         }
         let rel = self.time_spread / self.time_per_sample;
-        (rel * rel / k as f64, (k - 1) as f64)
+        (
+            std::f64::consts::FRAC_PI_2 * rel * rel / k as f64,
+            (k - 1) as f64,
+        )
     }
 
     /// Pools one job's outcomes over the repeats (the first at the suite's seed); `None`
@@ -152,13 +159,7 @@ impl JobStats {
         } else {
             0.0
         };
-        let k = times.len() as f64;
-        let t = times.iter().sum::<f64>() / k;
-        let spread = if times.len() > 1 {
-            (times.iter().map(|x| (x - t).powi(2)).sum::<f64>() / (k - 1.0)).sqrt()
-        } else {
-            0.0
-        };
+        let (t, spread) = robust_time(&times);
         let mut out = Self {
             case: first.case.clone(),
             sensor: first.sensor.clone(),
@@ -193,6 +194,39 @@ impl JobStats {
         }
         Some(out)
     }
+}
+
+/// The time per sample of a run and its spread, robust to a repeat slowed by the
+/// machine (a shared machine's load comes and goes: one repeat in five taking 1.3–1.5×
+/// the others' time was seen here): the median of the repeats' times and `1.4826 · MAD`
+/// (normal-consistent), or their standard deviation where the MAD is 0 (too few
+/// distinct times).
+fn robust_time(times: &[f64]) -> (f64, f64) {
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        let n = v.len();
+        if n % 2 == 1 {
+            v[n / 2]
+        } else {
+            0.5 * (v[n / 2 - 1] + v[n / 2])
+        }
+    };
+    if times.is_empty() {
+        return (f64::NAN, 0.0);
+    }
+    let t = median(&mut times.to_vec());
+    if times.len() < 2 {
+        return (t, 0.0);
+    }
+    let mad = median(&mut times.iter().map(|x| (x - t).abs()).collect());
+    let spread = if mad > 0.0 {
+        1.4826 * mad
+    } else {
+        let k = times.len() as f64;
+        let mean = times.iter().sum::<f64>() / k;
+        (times.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (k - 1.0)).sqrt()
+    };
+    (t, spread)
 }
 
 /// The half-width on the log scale of a two-sided `1 − alpha` interval of a sum of
