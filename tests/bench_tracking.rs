@@ -359,8 +359,13 @@ fn a_full_disk_loses_no_line_and_leaves_no_fragment() {
         text.extend_from_slice(&line);
     }
     std::fs::write(&history, &text).unwrap();
+    // The limit just above the file: less than 1 KiB is left, less than any run's lines
+    // (≈ 0.9 KiB a job), so the append crosses it whatever the lines' lengths (whole runs
+    // of the fill alone can leave a run's length free, which a 2-repeat run's shorter
+    // lines may fit into).
+    let blocks = text.len() / 1024 + 1;
     let command = format!(
-        "ulimit -f 64 && exec '{}' bench sphere.json --commit beef0002 --repeat 2 --history h.jsonl",
+        "ulimit -f {blocks} && exec '{}' bench sphere.json --commit beef0002 --repeat 2 --history h.jsonl",
         env!("CARGO_BIN_EXE_furnace")
     );
     let o = std::process::Command::new("bash")
