@@ -27,6 +27,13 @@ const DISK: &str = include_str!("bench/disk.json");
 /// Repeats per benchmark (the CLI's default).
 const REPEATS: u32 = 5;
 
+/// Repeats of the slowdown test's two benchmarks. This machine (a VM on a shared host)
+/// has load changes that slow a stretch of 3 of 5 consecutive repeats by 15–20 % (seen
+/// in fresh-clone CI runs: base 476 477 555 567 574 ns, the interleaved twin's 728 727
+/// 764 729 869), which moves a median of five and widens the interval past the
+/// slowdown threshold; a median of nine survives four such repeats.
+const SLOWDOWN_REPEATS: u32 = 9;
+
 /// Held by every test here that times or loads the cores, so that one test's sampling
 /// (or its subprocess) does not slow another's timed batches: they run one at a time.
 static CORES: std::sync::Mutex<()> = std::sync::Mutex::new(());
@@ -50,6 +57,11 @@ fn bench(text: &str, seed0: u64, commit: &str) -> Run {
 /// of each, then repeat 2 of each, …), as two builds benchmarked in turns on one
 /// runner: a change of the machine's load mid-way then slows both alike.
 fn benches(which: &[(&str, u64, &str)]) -> Vec<Run> {
+    benches_repeated(which, REPEATS)
+}
+
+/// [`benches`] with `repeats` repeats each.
+fn benches_repeated(which: &[(&str, u64, &str)], repeats: u32) -> Vec<Run> {
     let suites: Vec<ResolvedSuite> = which
         .iter()
         .map(|(text, ..)| {
@@ -58,7 +70,7 @@ fn benches(which: &[(&str, u64, &str)]) -> Vec<Run> {
         .collect();
     let stop = AtomicBool::new(false);
     let mut runs: Vec<Vec<_>> = vec![Vec::new(); which.len()];
-    for k in 0..REPEATS {
+    for k in 0..repeats {
         for (i, (suite, (_, seed0, _))) in suites.iter().zip(which).enumerate() {
             let options = RunOptions {
                 seed: seed::repeat(*seed0, k),
@@ -72,7 +84,7 @@ fn benches(which: &[(&str, u64, &str)]) -> Vec<Run> {
         .iter()
         .zip(which)
         .zip(&runs)
-        .map(|((suite, (_, seed0, commit)), repeats)| {
+        .map(|((suite, (_, seed0, commit)), outcomes)| {
             let header = RunHeader {
                 run: format!("{commit}-{seed0}"),
                 commit: (*commit).into(),
@@ -82,9 +94,9 @@ fn benches(which: &[(&str, u64, &str)]) -> Vec<Run> {
                 suite: suite.suite.name.clone(),
                 suite_digest: fnv1a_hex(suite.text.as_bytes()),
                 seed: *seed0,
-                repeats: REPEATS,
+                repeats,
             };
-            Run::from_repeats(header, repeats)
+            Run::from_repeats(header, outcomes)
         })
         .collect()
 }
@@ -141,7 +153,7 @@ fn the_same_build_compares_unchanged_over_seeds() {
 fn a_planted_slowdown_is_flagged_slower() {
     let _cores = cores();
     let slow = with("planted_slowdown");
-    let mut runs = benches(&[(SPHERE, 7, "base"), (&slow, 7, "slow")]);
+    let mut runs = benches_repeated(&[(SPHERE, 7, "base"), (&slow, 7, "slow")], SLOWDOWN_REPEATS);
     let (base, new) = (runs.remove(0), runs.remove(0));
     let c = compare(&base, &new, &pairing("path_bsdf", "planted_slowdown")).unwrap();
     eprintln!("{}", c.table());
