@@ -4,7 +4,7 @@
 //! show), and its tail diagnostic `k̂ ± s.e.` with the line `k̂ = 1/2` above which the
 //! variance is infinite. Failing and inconclusive points are drawn hollow.
 
-use super::plots::framed;
+use super::plots::{framed, COLOURS};
 use super::stress::{StressPoint, SweepSeries, SweepStudy};
 use crate::gate::Verdict;
 use plotters::prelude::*;
@@ -13,19 +13,6 @@ const SIZE: (u32, u32) = (1060, 580);
 const LEGEND_WIDTH: u32 = 290;
 /// The symmetric-log axis is linear within ±`LINEAR` and logarithmic beyond.
 const LINEAR: f64 = 1e-4;
-
-const COLOURS: [RGBColor; 10] = [
-    RGBColor(31, 119, 180),
-    RGBColor(255, 127, 14),
-    RGBColor(44, 160, 44),
-    RGBColor(214, 39, 40),
-    RGBColor(148, 103, 189),
-    RGBColor(140, 86, 75),
-    RGBColor(227, 119, 194),
-    RGBColor(127, 127, 127),
-    RGBColor(188, 189, 34),
-    RGBColor(23, 190, 207),
-];
 
 /// A point to draw: `(value, y, y_low, y_high, passed)`.
 type Point = (f64, f64, f64, f64, bool);
