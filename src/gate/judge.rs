@@ -8,7 +8,10 @@
 //! per value (a lower bound on Holm's), for the measurement with the largest relative
 //! standard error, in the normal approximation ([`crate::stats::power`]).
 
-use super::{holm_family, misplaced_reason, GateError, GateReport, Verdict};
+use super::{
+    holm_family, infinite_variance_reason, sample_fault, underpowered_reason, value_name,
+    GateError, GateReport, Verdict, ZERO_EXPECTED,
+};
 use crate::estimators::Estimate;
 use crate::stats::{
     detectable_shift, one_sample_t_test, pooled_skewness, power, CannotJudge, Judgeable,
@@ -291,24 +294,9 @@ pub fn judge(
                 && (!infinite || light_side(i))
         })
         .collect();
-    let name = |i: usize| {
-        let (j, k) = (i / est.terms, i % est.terms);
-        match (est.measurements(), est.terms) {
-            (1, 1) => String::new(),
-            (_, 1) => format!("measurement {j}: "),
-            _ => format!("measurement {j}, bounce {k}: "),
-        }
-    };
-    let (verdict, reason) = if non_finite > 0 {
-        (
-            Verdict::Fail,
-            Some(format!(
-                "{non_finite} non-finite samples (NaN or ±∞) among {} samples",
-                est.samples
-            )),
-        )
-    } else if est.misplaced > 0 {
-        (Verdict::Fail, Some(misplaced_reason(&est)))
+    let name = |i: usize| value_name(&est, i);
+    let (verdict, reason) = if let Some(fault) = sample_fault(&est) {
+        (Verdict::Fail, Some(fault))
     } else if let Some(&worst) = standing.first() {
         let robust = match is_unjudged(worst) {
             Some(u) if u.founded && tests[worst].statistic.abs() >= robust_t(per_value) => format!(
@@ -334,17 +322,9 @@ pub fn judge(
             )),
         )
     } else if power.achieved.is_none() {
-        (
-            Verdict::Inconclusive,
-            Some("every expected value is 0: a multiplicative bias of any size leaves them 0, so this test cannot detect one (measure something the estimator can see)".into()),
-        )
+        (Verdict::Inconclusive, Some(ZERO_EXPECTED.into()))
     } else if let Some(d) = est.diagnostics.iter().find(|d| d.infinite_variance()) {
-        (
-            Verdict::Inconclusive,
-            Some(format!(
-                "no value rejected, but the estimator's variance is infinite here, so no interval is valid: {d}"
-            )),
-        )
+        (Verdict::Inconclusive, Some(infinite_variance_reason(d)))
     } else if let Some(first) = unjudged.first() {
         (
             Verdict::Inconclusive,
@@ -362,10 +342,7 @@ pub fn judge(
         });
         (
             Verdict::Inconclusive,
-            Some(format!(
-                "no value rejected, but the test had {power} < {} asked for: needs {needed} for power {} at a relative bias of {:e}",
-                power.requested, power.requested, power.relative_bias
-            )),
+            Some(underpowered_reason(&power, &needed)),
         )
     } else {
         (Verdict::Pass, None)

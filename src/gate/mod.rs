@@ -191,24 +191,8 @@ pub fn check_estimator(
     expected: &[f64],
     config: &GateConfig,
 ) -> Result<GateReport, GateError> {
-    if let Some((index, &value)) = expected.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-        return Err(GateError::ExpectedNotFinite { index, value });
-    }
-    if let Applicability::NotApplicable { reason } = estimator.applies(scene, sensor) {
-        return Ok(GateReport {
-            estimator: estimator.name(),
-            sensor: sensor.name(),
-            verdict: Verdict::NotApplicable,
-            reason: Some(reason),
-            p_value: 1.0,
-            alpha: config.alpha,
-            estimate: None,
-            expected: expected.to_vec(),
-            tests: Vec::new(),
-            power: None,
-            unjudged: Vec::new(),
-            standing: 0,
-        });
+    if let Some(report) = preflight(scene, sensor, estimator, expected, config.alpha)? {
+        return Ok(report);
     }
     let est = run_plan(scene, sensor, estimator, &config.plan, config.alpha)?;
     judge(est, expected, config.alpha, &config.sensitivity)
@@ -280,6 +264,80 @@ impl Verdict {
             Verdict::Pass
         }
     }
+}
+
+/// Why a job fails whatever its test says: non-finite samples, or contributions to
+/// values that do not exist ([`misplaced_reason`]); `None` when neither.
+fn sample_fault(est: &Estimate) -> Option<String> {
+    let non_finite = est.non_finite();
+    if non_finite > 0 {
+        Some(format!(
+            "{non_finite} non-finite samples (NaN or ±∞) among {} samples",
+            est.samples
+        ))
+    } else if est.misplaced > 0 {
+        Some(misplaced_reason(est))
+    } else {
+        None
+    }
+}
+
+/// How a reason names value `i` of `est` (`""` for a sensor's only value).
+fn value_name(est: &Estimate, i: usize) -> String {
+    let (j, k) = (i / est.terms, i % est.terms);
+    match (est.measurements(), est.terms) {
+        (1, 1) => String::new(),
+        (_, 1) => format!("measurement {j}: "),
+        _ => format!("measurement {j}, bounce {k}: "),
+    }
+}
+
+/// Why a test of values that are all 0 is inconclusive.
+const ZERO_EXPECTED: &str = "every expected value is 0: a multiplicative bias of any size leaves them 0, so this test cannot detect one (measure something the estimator can see)";
+
+/// Why no rejection is a pass neither where the estimator declares an infinite variance.
+fn infinite_variance_reason(d: &crate::estimators::Diagnostic) -> String {
+    format!("no value rejected, but the estimator's variance is infinite here, so no interval is valid: {d}")
+}
+
+/// Why no rejection is no pass at less power than asked for; `needed` says what would
+/// settle it.
+fn underpowered_reason(power: &PowerStatement, needed: &str) -> String {
+    format!(
+        "no value rejected, but the test had {power} < {} asked for: needs {needed} for power {} at a relative bias of {:e}",
+        power.requested, power.requested, power.relative_bias
+    )
+}
+
+/// The checks before sampling: every expected value finite (else an error), and the
+/// estimator able to see the scene (else the `NotApplicable` report, returned as is).
+fn preflight(
+    scene: &Scene,
+    sensor: &dyn Sensor,
+    estimator: &dyn Estimator,
+    expected: &[f64],
+    alpha: f64,
+) -> Result<Option<GateReport>, GateError> {
+    if let Some((index, &value)) = expected.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        return Err(GateError::ExpectedNotFinite { index, value });
+    }
+    Ok(match estimator.applies(scene, sensor) {
+        Applicability::NotApplicable { reason } => Some(GateReport {
+            estimator: estimator.name(),
+            sensor: sensor.name(),
+            verdict: Verdict::NotApplicable,
+            reason: Some(reason),
+            p_value: 1.0,
+            alpha,
+            estimate: None,
+            expected: expected.to_vec(),
+            tests: Vec::new(),
+            power: None,
+            unjudged: Vec::new(),
+            standing: 0,
+        }),
+        Applicability::Applies => None,
+    })
 }
 
 /// Why an estimate whose estimator wrote to terms or measurements that do not exist

@@ -19,7 +19,10 @@
 //! at the per-value level `α' = α/m` (Bonferroni, a lower bound on Holm's power).
 
 use super::Verdict;
-use super::{holm_family, misplaced_reason, GateError, GateReport, PowerStatement, Sensitivity};
+use super::{
+    holm_family, infinite_variance_reason, sample_fault, underpowered_reason, value_name,
+    GateError, GateReport, PowerStatement, Sensitivity, ZERO_EXPECTED,
+};
 use crate::estimators::Estimate;
 use crate::stats::{one_sample_t_test, student_t_cdf, student_t_isf, Accumulator, StatsError};
 
@@ -47,7 +50,6 @@ pub fn judge_replicas(
         });
     }
     let r = replicas.len();
-    let non_finite = est.non_finite();
     let tests = if r >= 2 && replicas.iter().all(|v| v.len() == expected.len()) {
         expected
             .iter()
@@ -60,24 +62,8 @@ pub fn judge_replicas(
     let p: Vec<f64> = tests.iter().map(|t| t.p_value).collect();
     let (family_p, rejected) = holm_family(&p, alpha)?;
     let power = replica_power(&tests, expected, alpha, sensitivity, r, est.samples)?;
-    let name = |i: usize| {
-        let (j, k) = (i / est.terms, i % est.terms);
-        match (est.measurements(), est.terms) {
-            (1, 1) => String::new(),
-            (_, 1) => format!("measurement {j}: "),
-            _ => format!("measurement {j}, bounce {k}: "),
-        }
-    };
-    let (verdict, reason) = if non_finite > 0 {
-        (
-            Verdict::Fail,
-            Some(format!(
-                "{non_finite} non-finite samples (NaN or ±∞) among {} samples",
-                est.samples
-            )),
-        )
-    } else if est.misplaced > 0 {
-        (Verdict::Fail, Some(misplaced_reason(&est)))
+    let (verdict, reason) = if let Some(fault) = sample_fault(&est) {
+        (Verdict::Fail, Some(fault))
     } else if tests.is_empty() {
         (
             Verdict::Inconclusive,
@@ -92,32 +78,21 @@ pub fn judge_replicas(
                 "{} of {} values rejected (Student's t over {r} replica means, Holm, family-wise α = {alpha:e}); worst, {}{}",
                 rejected.len(),
                 tests.len(),
-                name(worst),
+                value_name(&est, worst),
                 tests[worst]
             )),
         )
     } else if power.achieved.is_none() {
-        (
-            Verdict::Inconclusive,
-            Some("every expected value is 0: a multiplicative bias of any size leaves them 0, so this test cannot detect one (measure something the estimator can see)".into()),
-        )
+        (Verdict::Inconclusive, Some(ZERO_EXPECTED.into()))
     } else if let Some(d) = est.diagnostics.iter().find(|d| d.infinite_variance()) {
-        (
-            Verdict::Inconclusive,
-            Some(format!(
-                "no value rejected, but the estimator's variance is infinite here, so no interval is valid: {d}"
-            )),
-        )
+        (Verdict::Inconclusive, Some(infinite_variance_reason(d)))
     } else if !power.sufficient() {
         let needed = power.needed_samples.map_or("more samples".into(), |n| {
             format!("≤ {:.2e} samples (at the Monte Carlo rate; fewer if the quasi-random error falls faster), or more replicas", n as f64)
         });
         (
             Verdict::Inconclusive,
-            Some(format!(
-                "no value rejected, but the test had {power} < {} asked for: needs {needed} for power {} at a relative bias of {:e}",
-                power.requested, power.requested, power.relative_bias
-            )),
+            Some(underpowered_reason(&power, &needed)),
         )
     } else {
         (Verdict::Pass, None)
@@ -217,26 +192,10 @@ pub fn check_quasi_random(
     config: &super::GateConfig,
     replicas: u32,
 ) -> Result<GateReport, GateError> {
-    use crate::estimators::{Applicability, EstimateError};
+    use crate::estimators::EstimateError;
     use crate::study::{drive, Budget, Job, Live};
-    if let Some((index, &value)) = expected.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-        return Err(GateError::ExpectedNotFinite { index, value });
-    }
-    if let Applicability::NotApplicable { reason } = estimator.applies(scene, sensor) {
-        return Ok(GateReport {
-            estimator: estimator.name(),
-            sensor: sensor.name(),
-            verdict: Verdict::NotApplicable,
-            reason: Some(reason),
-            p_value: 1.0,
-            alpha: config.alpha,
-            estimate: None,
-            expected: expected.to_vec(),
-            tests: Vec::new(),
-            power: None,
-            unjudged: Vec::new(),
-            standing: 0,
-        });
+    if let Some(report) = super::preflight(scene, sensor, estimator, expected, config.alpha)? {
+        return Ok(report);
     }
     sensor.validate(scene).map_err(EstimateError::from)?;
     let name = estimator.name();
