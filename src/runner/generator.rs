@@ -83,9 +83,8 @@ struct Sobol {
     index: u64,
     /// No sample begun yet: the first [`Generator::next_sample`] stays at `index`.
     fresh: bool,
-    /// The current block's key, from which the paths' keys derive.
-    block_key: u64,
-    /// This stream's scrambling key.
+    /// This stream's scrambling key: a batch's stream, the current block's (from which its
+    /// paths' keys derive); a path's, its own.
     key: u64,
     /// The point index within the block, bit-reversed and shuffled (Burley's
     /// index scrambling, keyed by the low half of `key`).
@@ -102,12 +101,11 @@ struct Sobol {
 }
 
 impl Sobol {
-    fn at(seed: u64, index: u64, block_key: u64, key: u64) -> Self {
+    fn at(seed: u64, index: u64, key: u64) -> Self {
         Self {
             seed,
             index,
             fresh: false,
-            block_key,
             key,
             shuffled: shuffle(key, index),
             dim: 0,
@@ -174,12 +172,12 @@ impl Sobol {
             self.index += 1;
         }
         // A new block (every 2¹⁶ samples) takes a scrambling of its own.
-        let block_key = if self.index.is_multiple_of(BLOCK) {
+        let key = if self.index.is_multiple_of(BLOCK) {
             seed::sobol_block(self.seed, self.index / BLOCK)
         } else {
-            self.block_key
+            self.key
         };
-        *self = Sobol::at(self.seed, self.index, block_key, block_key);
+        *self = Sobol::at(self.seed, self.index, key);
     }
 }
 
@@ -203,8 +201,7 @@ impl Generator {
     /// The quasi-random generator of a replica seeded with `seed`, at its sample `start`
     /// (the first [`Generator::next_sample`] begins that sample).
     pub fn sobol(seed: u64, start: u64) -> Self {
-        let block_key = seed::sobol_block(seed, start / BLOCK);
-        let mut s = Sobol::at(seed, start, block_key, block_key);
+        let mut s = Sobol::at(seed, start, seed::sobol_block(seed, start / BLOCK));
         s.fresh = true;
         Self {
             stream: Stream::Sobol(s),
@@ -231,10 +228,10 @@ impl Generator {
                 Generator::pseudo(Pcg64::new(state, PATH_STREAM))
             }
             Stream::Sobol(s) => {
-                let key = seed::sobol_path(s.block_key, s.paths);
+                let key = seed::sobol_path(s.key, s.paths);
                 s.paths += 1;
                 Generator {
-                    stream: Stream::Sobol(Sobol::at(s.seed, s.index, key, key)),
+                    stream: Stream::Sobol(Sobol::at(s.seed, s.index, key)),
                 }
             }
         }
