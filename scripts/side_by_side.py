@@ -270,12 +270,11 @@ def table(results, variant):
             sm = median([m["sigma"] for _, m in got])
             rf = median([f["rate"] for f, _ in got])
             rm = median([m["paths_per_cpu_s"] for _, m in got])
-            tf = median([furnace_t3(f, row) for f, _ in got])
-            tm = median([t3(m["sigma"], row.expected, m["paths_per_cpu_s"]) for _, m in got])
+            tfs = [furnace_t3(f, row) for f, _ in got]
+            tms = [t3(m["sigma"], row.expected, m["paths_per_cpu_s"]) for _, m in got]
+            tf, tm = median(tfs), median(tms)
             rr = median([f["rate"] / m["paths_per_cpu_s"] for f, m in got])
-            tr = median([furnace_t3(f, row)
-                         / t3(m["sigma"], row.expected, m["paths_per_cpu_s"])
-                         for f, m in got if furnace_t3(f, row) is not None])
+            tr = median([a / b for a, b in zip(tfs, tms) if a is not None])
             zs = "/".join("%+.1f" % f["z"] if f["z"] is not None else "–" for f, _ in got)
             zm = "/".join("%+.1f" % m["z"] if m.get("z") is not None else "–"
                           for _, m in got)

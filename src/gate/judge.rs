@@ -468,10 +468,8 @@ fn unjudged_values(
             0.0
         };
         // A spread at rounding level is a constant sample too (the rule tests M2 = 0).
-        let rounding_constant = acc.count() >= 2
-            && acc.nonzero() > 0
-            && !acc.is_constant()
-            && acc.std_dev() <= ROUNDING_TOLERANCE * acc.mean().abs();
+        let rounding_constant =
+            acc.nonzero() > 0 && !acc.is_constant() && acc.is_constant_up_to_rounding();
         let judged = if rounding_constant && acc.count() < thresholds.min_constant_samples {
             Judgeable::CannotJudge(CannotJudge::ConstantSample {
                 count: acc.count(),
