@@ -216,8 +216,18 @@ fn rqmc_error_slope_on_the_plane_under_a_disk() {
             o.case, o.sensor, fit.slope, fit.ci_low, fit.ci_high, o.verdict
         );
         assert_eq!(o.verdict, Verdict::Pass, "{:?}", o.reason);
-        if o.sampler == furnace::runner::Sampler::Sobol {
-            assert!(fit.slope <= -0.9, "{}: slope {}", o.sensor, fit.slope);
+        // The sibling: the same check on the same case's pseudo-random run (the Monte
+        // Carlo rate, slope ≈ −0.5) must not be met, or it could not tell RQMC apart.
+        match o.sampler {
+            furnace::runner::Sampler::Sobol => {
+                assert!(fit.slope <= -0.9, "{}: slope {}", o.sensor, fit.slope)
+            }
+            furnace::runner::Sampler::Pseudo => assert!(
+                fit.slope > -0.9,
+                "{}: the pseudo-random run meets the RQMC slope, slope {}",
+                o.sensor,
+                fit.slope
+            ),
         }
     }
 }
