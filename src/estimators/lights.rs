@@ -6,7 +6,7 @@
 //! them (see [`crate::scene::Scene::delta_lights`]).
 
 use crate::scene::shape::{Shape, ShapePoint};
-use crate::scene::{Scene, SurfacePoint};
+use crate::scene::{Radiance, Scene, SurfacePoint};
 use crate::space::measure::area_to_solid_angle;
 use crate::space::sample::Warp;
 use crate::space::Ray;
@@ -101,7 +101,7 @@ impl EmitterSampling {
 fn by_area_sample(shape: &dyn Shape, from: DVec3, u: DVec2) -> Option<(ShapePoint, f64)> {
     let p = shape.sample_area(u);
     let pdf = by_area_pdf(shape, from, p.point, p.normal);
-    (pdf > 0.0 && pdf.is_finite()).then_some((p, pdf))
+    (pdf > 0.0 && pdf < f64::INFINITY).then_some((p, pdf))
 }
 
 fn by_area_pdf(shape: &dyn Shape, from: DVec3, point: DVec3, normal: DVec3) -> f64 {
@@ -154,21 +154,39 @@ pub fn sample_area_light(
     }
     let distance = d2.sqrt();
     let direction = v / distance;
+    // `cos θ_y = n·ω`, read by the density by area and by a uniform front-side `Le`.
+    let cos_y = point.normal.dot(direction);
     let pdf = match pdf {
         Some(pdf) => pdf,
         None => {
-            let pdf = area_to_solid_angle(scene.pdf_area(id), d2, point.normal.dot(direction));
-            if !(pdf > 0.0 && pdf.is_finite()) {
+            // `p_σ = d²/(|A| |cos θ_y|)` (`area_to_solid_angle`; at `cos θ_y = 0` it is
+            // ∞ or NaN here, and rejected below as its ∞ is).
+            let pdf = scene.pdf_area(id) * d2 / cos_y.abs();
+            // `0 < p < ∞` (false for NaN): `is_finite` without its classification.
+            if !(pdf > 0.0 && pdf < f64::INFINITY) {
                 return None;
             }
             pdf
         }
     };
+    // `Le(y, −ω)`: uniform diffuse emission is `Le` where `n·(−ω) > 0`, that is
+    // `n·ω < 0` (the same dot product negated exactly).
+    let le = match scene.radiance(id) {
+        Radiance::Front(le) => {
+            if cos_y < 0.0 {
+                le
+            } else {
+                0.0
+            }
+        }
+        Radiance::Black => 0.0,
+        Radiance::Other => scene.le(&point, -direction),
+    };
     Some(LightSample {
         point,
         direction,
         distance,
-        le: scene.le(&point, -direction),
+        le,
         pdf: pmf * pdf,
     })
 }

@@ -4,7 +4,7 @@ use super::bsdf::Bsdf;
 use super::emitter::{DeltaKind, DeltaLight, DiffuseEmission};
 use super::error::{SceneError, SceneResult};
 use super::features::SceneFeatures;
-use super::model::{Primitive, Scene};
+use super::model::{Primitive, Radiance, Scene};
 use super::shape::AxisAlignedBox;
 use super::surface::PrimitiveId;
 use std::sync::Arc;
@@ -119,11 +119,20 @@ impl SceneBuilder {
             .collect();
         let delta_power = self.delta_lights.iter().map(|l| l.power()).sum();
         let total_power = running;
-        let pmf = power
+        let pmf: Vec<f64> = power
             .iter()
             .map(|&phi| if phi > 0.0 { phi / total_power } else { 0.0 })
             .collect();
         let last_emitter = power.iter().rposition(|&p| p > 0.0);
+        let emitters = power.iter().filter(|&&p| p > 0.0).count();
+        let others_zero = power.iter().all(|&p| p > 0.0 || p == 0.0);
+        let single_emitter = match last_emitter {
+            Some(k) if emitters == 1 && others_zero && total_power > 0.0 => {
+                Some((PrimitiveId(k), pmf[k]))
+            }
+            _ => None,
+        };
+        let radiance = self.primitives.iter().map(Radiance::of).collect();
         let pdf_area = self.primitives.iter().map(|p| p.shape.pdf_area()).collect();
         Ok(Scene {
             primitives: self.primitives,
@@ -134,6 +143,8 @@ impl SceneBuilder {
             power_cdf,
             pmf,
             last_emitter,
+            single_emitter,
+            radiance,
             pdf_area,
             delta_power,
         })

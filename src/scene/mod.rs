@@ -29,4 +29,5 @@ pub use builder::SceneBuilder;
 pub use error::{SceneError, SceneResult};
 pub use features::SceneFeatures;
 pub use model::{Primitive, Scene};
+pub(crate) use model::Radiance;
 pub use surface::{Hit, PrimitiveId, SurfacePoint};

@@ -40,6 +40,25 @@ impl Primitive {
     }
 }
 
+/// A primitive's emission as [`Scene::le`] evaluates it, read at build: none, uniform
+/// diffuse (`Le` where `n·ω > 0`, else 0: [`Emission::uniform_front`]) without a call,
+/// or any other through its [`Emission`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Radiance {
+    Black,
+    Front(f64),
+    Other,
+}
+
+impl Radiance {
+    pub(crate) fn of(p: &Primitive) -> Self {
+        match &p.emission {
+            None => Radiance::Black,
+            Some(e) => e.uniform_front().map_or(Radiance::Other, Radiance::Front),
+        }
+    }
+}
+
 /// A scene; build one with [`crate::scene::SceneBuilder`] or take a named scene.
 #[derive(Clone, Debug)]
 pub struct Scene {
@@ -57,6 +76,12 @@ pub struct Scene {
     /// choice and probability without a pass or a division per call.
     pub(crate) pmf: Vec<f64>,
     pub(crate) last_emitter: Option<usize>,
+    /// The one emitter and its probability when exactly one primitive has power `> 0`
+    /// and every other `= 0` (and `Σ Φ > 0`): the choice of [`Scene::select_emitter`] for
+    /// every `u ≥ 0` without the search.
+    pub(crate) single_emitter: Option<(PrimitiveId, f64)>,
+    /// Each primitive's [`Radiance`], for [`Scene::le`].
+    pub(crate) radiance: Vec<Radiance>,
     /// Each primitive's [`Shape::pdf_area`], read once (light sampling by area needs it
     /// per sample).
     pub(crate) pdf_area: Vec<f64>,
@@ -107,6 +132,11 @@ impl Scene {
         let emits = total > 0.0;
         if !emits {
             return None;
+        }
+        if let Some(one) = self.single_emitter {
+            if u >= 0.0 {
+                return Some(one);
+            }
         }
         let target = u * total;
         // The first primitive whose running sum passes the target: never one of zero power.
@@ -206,10 +236,34 @@ impl Scene {
     /// Emitted radiance `Le(x, ω)`.
     #[inline]
     pub fn le(&self, x: &SurfacePoint, direction: DVec3) -> f64 {
+        match self.radiance[x.primitive.0] {
+            Radiance::Front(le) => {
+                if x.normal.dot(direction) > 0.0 {
+                    le
+                } else {
+                    0.0
+                }
+            }
+            Radiance::Black => 0.0,
+            Radiance::Other => self.le_by_emission(x, direction),
+        }
+    }
+
+    /// [`Scene::le`] through the primitive's [`Emission`] (out of line: uniform diffuse
+    /// emission, the common case, needs no call).
+    #[cold]
+    #[inline(never)]
+    fn le_by_emission(&self, x: &SurfacePoint, direction: DVec3) -> f64 {
         self.primitives[x.primitive.0]
             .emission
             .as_ref()
             .map_or(0.0, |e| e.radiance(x.normal, direction))
+    }
+
+    /// How [`Scene::le`] evaluates primitive `id`'s emission.
+    #[inline]
+    pub(crate) fn radiance(&self, id: PrimitiveId) -> Radiance {
+        self.radiance[id.0]
     }
 
     #[inline]

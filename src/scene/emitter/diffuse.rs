@@ -26,6 +26,7 @@ impl DiffuseEmission {
 }
 
 impl Emission for DiffuseEmission {
+    #[inline]
     fn radiance(&self, normal: DVec3, direction: DVec3) -> f64 {
         if normal.dot(direction) > 0.0 {
             self.le
@@ -35,5 +36,8 @@ impl Emission for DiffuseEmission {
     }
     fn name(&self) -> &'static str {
         "diffuse"
+    }
+    fn uniform_front(&self) -> Option<f64> {
+        Some(self.le)
     }
 }

@@ -17,6 +17,12 @@ pub trait Emission: Send + Sync + Debug {
     /// `Le` leaving a point with geometric normal `normal` along unit `direction`.
     fn radiance(&self, normal: DVec3, direction: DVec3) -> f64;
     fn name(&self) -> &'static str;
+    /// `Some(Le)` when [`Emission::radiance`] is `Le` for `n·ω > 0` and 0 otherwise
+    /// (uniform diffuse emission), so that the scene can evaluate it without a call;
+    /// `None` (the default) for any other emission.
+    fn uniform_front(&self) -> Option<f64> {
+        None
+    }
 }
 
 /// What a delta light is a delta in.
