@@ -17,6 +17,8 @@ pub struct Disk {
     plane: Plane,
     /// The frame of the normal, built once for [`Shape::sample_area`].
     frame: Frame,
+    /// `r²`, read once for [`Shape::intersect`].
+    radius_sq: f64,
 }
 
 impl Disk {
@@ -29,6 +31,7 @@ impl Disk {
             radius,
             plane: Plane::through(center, normal, max_abs(center) + radius),
             frame: Frame::from_normal(normal),
+            radius_sq: radius * radius,
         })
     }
 
@@ -46,7 +49,7 @@ impl Disk {
 impl Shape for Disk {
     fn intersect(&self, ray: &Ray, t_max: f64) -> Option<ShapeHit> {
         let (t, p) = self.plane.intersect(ray, t_max)?;
-        if (p - self.center).length_squared() <= self.radius * self.radius {
+        if (p - self.center).length_squared() <= self.radius_sq {
             Some(ShapeHit {
                 t,
                 at: self.plane.point(p),

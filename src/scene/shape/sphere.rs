@@ -34,6 +34,14 @@ pub struct Sphere {
     inv_area: f64,
     /// The offset bound of every point: [`offset_bound`] of `|c|∞ + R`.
     error: f64,
+    /// Read once for [`Shape::sample_area`]: `1 − cos θ_max`, the orientation's sign, and
+    /// whether the axis is `+z` (no rotation).
+    one_minus_cos_max: f64,
+    sign: f64,
+    axis_is_z: bool,
+    /// Read once for [`Shape::intersect`]: `R²` and the bound `(5/4)² R²` of a near origin.
+    radius_sq: f64,
+    near_sq: f64,
 }
 
 impl Sphere {
@@ -54,15 +62,21 @@ impl Sphere {
         let radius = check::length("radius R", radius)?;
         let cos_theta_max =
             check::within("cap cos θ_max", cos_theta_max, -1.0, 1.0 - 1e-12, "[−1, 1)")?;
+        let axis = check::direction("cap axis", axis)?;
         Ok(Self {
             center,
             radius,
-            axis: check::direction("cap axis", axis)?,
+            axis,
             cos_theta_max,
             orientation,
             normal_scale: orientation.sign() / radius,
             inv_area: 1.0 / (2.0 * PI * radius * radius * (1.0 - cos_theta_max)),
             error: offset_bound(max_abs(center) + radius),
+            one_minus_cos_max: 1.0 - cos_theta_max,
+            sign: orientation.sign(),
+            axis_is_z: axis == DVec3::Z,
+            radius_sq: radius * radius,
+            near_sq: 0.5625 * radius * radius,
         })
     }
 
@@ -71,7 +85,7 @@ impl Sphere {
     fn point_at(&self, w: DVec3) -> ShapePoint {
         ShapePoint {
             point: self.center + w * self.radius,
-            normal: w * self.orientation.sign(),
+            normal: w * self.sign,
             error: self.error,
         }
     }
@@ -107,18 +121,18 @@ impl Shape for Sphere {
         let inv_a = 1.0 / a;
         let b = f.dot(ray.direction);
         let perp = f - (b * inv_a) * ray.direction;
-        let discriminant = a * (self.radius * self.radius - perp.length_squared());
+        let discriminant = a * (self.radius_sq - perp.length_squared());
         if discriminant < 0.0 {
             return None;
         }
-        let c = f.length_squared() - self.radius * self.radius;
+        let c = f.length_squared() - self.radius_sq;
         let q = -b - discriminant.sqrt().copysign(b);
         let (mut t0, mut t1) = (q * inv_a, if q != 0.0 { c / q } else { q * inv_a });
         if t0 > t1 {
             std::mem::swap(&mut t0, &mut t1);
         }
         // |f|² ≤ (5/4)² R²: the origin is on or next to the sphere.
-        let near = c <= 0.5625 * self.radius * self.radius;
+        let near = c <= self.near_sq;
         for t in [t0, t1] {
             if t > 0.0 && t < t_max {
                 let p = ray.at(t);
@@ -157,9 +171,9 @@ impl Shape for Sphere {
     /// Uniform on the cap: a direction uniform in the cone `cos θ ≥ cos θ_max` about the
     /// axis (Archimedes: area on a sphere is uniform in `cos θ`).
     fn sample_area(&self, u: DVec2) -> ShapePoint {
-        let w = sample_uniform_cone(u, 1.0 - self.cos_theta_max);
+        let w = sample_uniform_cone(u, self.one_minus_cos_max);
         // The frame of +z is the identity (Duff et al. 2017 at n = z): no rotation.
-        let w = if self.axis == DVec3::Z {
+        let w = if self.axis_is_z {
             w
         } else {
             Frame::from_normal(self.axis).to_world(w)
