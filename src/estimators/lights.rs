@@ -101,7 +101,14 @@ impl EmitterSampling {
 fn by_area_sample(shape: &dyn Shape, from: DVec3, u: DVec2) -> Option<(ShapePoint, f64)> {
     let p = shape.sample_area(u);
     let pdf = by_area_pdf(shape, from, p.point, p.normal);
-    (pdf > 0.0 && pdf < f64::INFINITY).then_some((p, pdf))
+    positive_finite(pdf).then_some((p, pdf))
+}
+
+/// `0 < p < ∞` (false for NaN), as `p > 0` and `0·p = 0` (NaN at `p = ∞`): two
+/// comparisons, where `p.is_finite()` or `p < ∞` compiles to a classification of the bits.
+#[inline(always)]
+fn positive_finite(p: f64) -> bool {
+    p > 0.0 && p * 0.0 == 0.0
 }
 
 fn by_area_pdf(shape: &dyn Shape, from: DVec3, point: DVec3, normal: DVec3) -> f64 {
@@ -162,8 +169,7 @@ pub fn sample_area_light(
             // `p_σ = d²/(|A| |cos θ_y|)` (`area_to_solid_angle`; at `cos θ_y = 0` it is
             // ∞ or NaN here, and rejected below as its ∞ is).
             let pdf = scene.pdf_area(id) * d2 / cos_y.abs();
-            // `0 < p < ∞` (false for NaN): `is_finite` without its classification.
-            if !(pdf > 0.0 && pdf < f64::INFINITY) {
+            if !positive_finite(pdf) {
                 return None;
             }
             pdf

@@ -128,15 +128,16 @@ impl Scene {
     /// probability; `None` when nothing emits.
     #[inline]
     pub fn select_emitter(&self, u: f64) -> Option<(PrimitiveId, f64)> {
-        let total = self.area_emitter_power();
-        let emits = total > 0.0;
-        if !emits {
-            return None;
-        }
+        // One emitter (so `Σ Φ > 0`): the search below would find it for every `u ≥ 0`.
         if let Some(one) = self.single_emitter {
             if u >= 0.0 {
                 return Some(one);
             }
+        }
+        let total = self.area_emitter_power();
+        let emits = total > 0.0;
+        if !emits {
+            return None;
         }
         let target = u * total;
         // The first primitive whose running sum passes the target: never one of zero power.
