@@ -186,7 +186,8 @@ pub fn sample_area_light(
             }
         }
         Radiance::Black => 0.0,
-        Radiance::Other => scene.le(&point, -direction),
+        // A copy, so that `point` itself need not live in memory for its address.
+        Radiance::Other => scene.le(&{ point }, -direction),
     };
     Some(LightSample {
         point,
