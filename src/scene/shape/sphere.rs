@@ -42,6 +42,8 @@ pub struct Sphere {
     /// Read once for [`Shape::intersect`]: `R²` and the bound `(5/4)² R²` of a near origin.
     radius_sq: f64,
     near_sq: f64,
+    /// `cos θ_max ≤ −1`: the whole sphere, every point in the cap.
+    whole: bool,
 }
 
 impl Sphere {
@@ -77,6 +79,7 @@ impl Sphere {
             axis_is_z: axis == DVec3::Z,
             radius_sq: radius * radius,
             near_sq: 0.5625 * radius * radius,
+            whole: cos_theta_max <= -1.0,
         })
     }
 
@@ -108,8 +111,7 @@ impl Sphere {
 
     /// Whether the point `p` on the sphere lies in the cap.
     fn in_cap(&self, p: DVec3) -> bool {
-        self.cos_theta_max <= -1.0
-            || (p - self.center).dot(self.axis) >= self.radius * self.cos_theta_max
+        self.whole || (p - self.center).dot(self.axis) >= self.radius * self.cos_theta_max
     }
 }
 
@@ -133,18 +135,32 @@ impl Shape for Sphere {
         }
         // |f|² ≤ (5/4)² R²: the origin is on or next to the sphere.
         let near = c <= self.near_sq;
+        let at = |t: f64| {
+            let p = ray.at(t);
+            if near {
+                ShapePoint {
+                    point: p,
+                    normal: (p - self.center) * self.normal_scale,
+                    error: self.error,
+                }
+            } else {
+                self.project(p)
+            }
+        };
+        if self.whole {
+            // Every point is in the cap: the first root in range is the hit.
+            let t = if t0 > 0.0 && t0 < t_max {
+                t0
+            } else if t1 > 0.0 && t1 < t_max {
+                t1
+            } else {
+                return None;
+            };
+            return Some(ShapeHit { t, at: at(t) });
+        }
         for t in [t0, t1] {
             if t > 0.0 && t < t_max {
-                let p = ray.at(t);
-                let at = if near {
-                    ShapePoint {
-                        point: p,
-                        normal: (p - self.center) * self.normal_scale,
-                        error: self.error,
-                    }
-                } else {
-                    self.project(p)
-                };
+                let at = at(t);
                 if self.in_cap(at.point) {
                     return Some(ShapeHit { t, at });
                 }
