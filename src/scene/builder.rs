@@ -124,10 +124,17 @@ impl SceneBuilder {
             .map(|&phi| if phi > 0.0 { phi / total_power } else { 0.0 })
             .collect();
         let last_emitter = power.iter().rposition(|&p| p > 0.0);
+        // One emitter, every other power exactly 0 and `Σ Φ` finite: the running sums are
+        // 0 before it and `Σ Φ` from it on, so the search finds it for every `u ≥ 0`.
         let emitters = power.iter().filter(|&&p| p > 0.0).count();
-        let others_zero = power.iter().all(|&p| p > 0.0 || p == 0.0);
+        let none_negative = power.iter().all(|&p| p >= 0.0);
         let single_emitter = match last_emitter {
-            Some(k) if emitters == 1 && others_zero && total_power > 0.0 => {
+            Some(k)
+                if emitters == 1
+                    && none_negative
+                    && total_power > 0.0
+                    && total_power.is_finite() =>
+            {
                 Some((PrimitiveId(k), pmf[k]))
             }
             _ => None,

@@ -289,3 +289,48 @@ impl Scene {
             .sum()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::scene::bsdf::Black;
+    use crate::scene::emitter::DiffuseEmission;
+    use crate::scene::shape::Disk;
+    use crate::scene::{Primitive, PrimitiveId, SceneBuilder, SurfacePoint};
+    use glam::DVec3;
+
+    fn disk(z: f64) -> Disk {
+        Disk::new(DVec3::new(0.0, 0.0, z), -DVec3::Z, 0.5).unwrap()
+    }
+
+    /// The one-emitter shortcut returns what the search over the running sums returns,
+    /// and the cached uniform `Le` what the emission's own `radiance` returns.
+    #[test]
+    fn one_emitter_and_uniform_le_agree_with_the_general_paths() {
+        let mut b = SceneBuilder::new();
+        b.add(Primitive::new(disk(0.0), Black));
+        b.add(Primitive::new(disk(1.0), Black).emitting(DiffuseEmission::new(2.5).unwrap()));
+        b.add(Primitive::new(disk(2.0), Black));
+        let scene = b.build().unwrap();
+        assert_eq!(scene.single_emitter, Some((PrimitiveId(1), 1.0)));
+        let mut general = scene.clone();
+        general.single_emitter = None;
+        general.radiance.fill(super::Radiance::Other);
+        for i in 0..=1000 {
+            let u = i as f64 / 1000.0 * (1.0 - f64::EPSILON);
+            assert_eq!(scene.select_emitter(u), general.select_emitter(u));
+        }
+        let x = SurfacePoint {
+            point: DVec3::new(0.0, 0.0, 1.0),
+            normal: -DVec3::Z,
+            error: 0.0,
+            primitive: PrimitiveId(1),
+        };
+        for w in [-DVec3::Z, DVec3::Z, DVec3::X, DVec3::new(0.0, 0.6, -0.8)] {
+            assert_eq!(scene.le(&x, w), general.le(&x, w));
+        }
+        let mut b = SceneBuilder::new();
+        b.add(Primitive::new(disk(0.0), Black).emitting(DiffuseEmission::new(1.0).unwrap()));
+        b.add(Primitive::new(disk(1.0), Black).emitting(DiffuseEmission::new(1.0).unwrap()));
+        assert_eq!(b.build().unwrap().single_emitter, None);
+    }
+}
