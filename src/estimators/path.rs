@@ -79,30 +79,31 @@ impl PathTracer {
     }
 
     /// Direct light at `x`: one area-emitter sample plus every delta light, for a vertex
-    /// whose scattering is `eval(ωi)` (per projected solid angle) and whose own direction
-    /// sampler has density `pdf⊥(ωi)`.
+    /// whose scattering toward `ωi` is `at(ωi, mis)`: its value (per projected solid angle)
+    /// and, where `mis` asks, its own direction sampler's density `pdf⊥(ωi)` (else 0), so
+    /// that one query gives both.
     #[inline]
     fn direct(
         &self,
         rules: &impl Rules,
         scene: &Scene,
         x: &SurfacePoint,
-        eval: impl Fn(DVec3) -> f64,
-        pdf_projected: impl Fn(DVec3) -> f64,
+        at: impl Fn(DVec3, bool) -> (f64, f64),
         rng: &mut Generator,
     ) -> f64 {
         let skips = &self.walk.skips;
         let test_visibility = !skips.visibility || scene.features().occlusion;
         let u_select: f64 = rng.random();
         let u = DVec2::new(rng.random(), rng.random());
+        let mis = matches!(self.walk.next_event, NextEvent::Mis(_));
         let mut total = 0.0;
         if let Some(ls) = sample_area_light(scene, self.emitters, x.point, u_select, u) {
-            let f = eval(ls.direction);
+            let (f, pdf_projected) = at(ls.direction, mis);
             if f != 0.0 && ls.le != 0.0 && (!test_visibility || scene.visible(x, &ls.point)) {
                 let cos = x.normal.dot(ls.direction).abs();
                 let mut c = f * ls.le * rules.connection_cosine(cos) / ls.pdf;
                 if let NextEvent::Mis(h) = &self.walk.next_event {
-                    let p_dir = pdf_projected(ls.direction) * cos;
+                    let p_dir = pdf_projected * cos;
                     if !(skips.single_strategy_mis && p_dir == 0.0) {
                         c *= rules.next_event_weight(h, ls.pdf, p_dir);
                     }
@@ -114,7 +115,7 @@ impl PathTracer {
             let Some(inc) = light.incidence(x.point) else {
                 continue;
             };
-            let f = eval(inc.direction);
+            let (f, _) = at(inc.direction, false);
             if f != 0.0 && (!test_visibility || scene.unoccluded(x, inc.direction, inc.distance)) {
                 let cos = x.normal.dot(inc.direction).abs();
                 total += f * inc.irradiance_normal * rules.connection_cosine(cos);
@@ -199,6 +200,7 @@ impl PathTracer {
     }
 
     /// [`PathTracer::trace`] with the walk's factors taken from `rules`.
+    #[inline]
     pub(crate) fn trace_by(
         &self,
         rules: &impl Rules,
@@ -219,15 +221,10 @@ impl PathTracer {
                 rules,
                 scene,
                 &x0,
-                |w| {
+                |w, _| {
                     sensor
                         .start_importance(&x0, w)
-                        .map_or(0.0, |s| s.importance)
-                },
-                |w| {
-                    sensor
-                        .start_importance(&x0, w)
-                        .map_or(0.0, |s| s.pdf_projected)
+                        .map_or((0.0, 0.0), |s| (s.importance, s.pdf_projected))
                 },
                 rng,
             );
@@ -274,10 +271,15 @@ impl PathTracer {
                     rules,
                     scene,
                     &x,
-                    |wi| bsdf.eval(frame.to_local(wi), wo_local),
-                    |wi| {
-                        walk.directions
-                            .pdf(bsdf, wo_local, frame.to_local(wi), Transport::Radiance)
+                    |wi, mis| {
+                        let wi = frame.to_local(wi);
+                        let f = bsdf.eval(wi, wo_local);
+                        let pdf = if mis && f != 0.0 {
+                            walk.directions.pdf(bsdf, wo_local, wi, Transport::Radiance)
+                        } else {
+                            0.0
+                        };
+                        (f, pdf)
                     },
                     rng,
                 );

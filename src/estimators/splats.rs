@@ -105,11 +105,15 @@ impl Splats {
             return;
         }
         let i = j * self.terms + k;
+        let single = self.cells.len() == 1;
         let cell = &mut self.cells[i];
         if cell.stamp != self.samples {
             cell.stamp = self.samples;
             cell.pending = value;
-            self.touched.push(i);
+            // One cell needs no list of the touched: its stamp says it all.
+            if !single {
+                self.touched.push(i);
+            }
         } else {
             cell.pending += value;
         }
@@ -117,7 +121,16 @@ impl Splats {
 
     /// Ends the sample: each touched measurement's sum enters its accumulator (a sum of
     /// exactly 0 counts as one of the zeros; NaN and ±∞ are pushed and counted).
+    #[inline]
     pub fn end(&mut self) {
+        if let ([cell], [tail]) = (self.cells.as_mut_slice(), self.tails.as_mut_slice()) {
+            if cell.stamp == self.samples && cell.pending != 0.0 {
+                cell.nonzero.push(cell.pending);
+                tail.push(cell.pending);
+            }
+            self.open = false;
+            return;
+        }
         let per_cell = self.tails.len() == self.cells.len();
         for &i in &self.touched {
             let cell = &mut self.cells[i];
