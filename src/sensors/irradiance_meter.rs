@@ -5,15 +5,16 @@
 
 use super::closed_form::{integrate_measurements, Missing};
 use super::error::{ClosedFormError, SensorError};
-use super::region::{PrimitiveRegion, Region};
+use super::region::{DiskRegion, PrimitiveRegion, RectangleRegion, Region};
 use super::{Connection, Sensor, SensorDeltas, SensorRay, StartImportance};
 use crate::scene::named::AnalyticScene;
-use crate::scene::shape::Shape;
+use crate::scene::shape::{Plane, Shape};
 use crate::scene::{PrimitiveId, Scene, SurfacePoint};
 use crate::space::measure::area_to_solid_angle;
 use crate::space::sample::{cosine_hemisphere_projected_pdf, sample_cosine_hemisphere};
 use crate::space::Frame;
 use glam::{DVec2, DVec3};
+use std::any::Any;
 use std::f64::consts::PI;
 use std::sync::Arc;
 
@@ -26,10 +27,69 @@ pub struct IrradianceMeter {
     primitive: PrimitiveId,
     shape: Arc<dyn Shape>,
     area: f64,
+    /// How start points are drawn, decided once at construction.
+    start: Start,
+}
+
+/// How the meter draws its points and finds their front normal.
+// Inline, not boxed: it is read on every path start.
+#[allow(clippy::large_enum_variant)]
+#[derive(Clone, Copy, Debug)]
+enum Start {
     /// The region is the whole primitive ([`Region::whole_shape`] is its shape): points
     /// are sampled on the shape directly and the front normal at a point of the
     /// primitive is the point's own normal (no projection).
-    whole: bool,
+    Whole,
+    /// A shipped flat region (one front normal), sampled without dynamic dispatch.
+    Flat(Flat),
+    /// Any other region: its own sampler, the shape's projection, its `normal_at`.
+    General,
+}
+
+/// A shipped region with one front normal, and what its points need on the primitive.
+#[derive(Clone, Copy, Debug)]
+struct Flat {
+    region: Shipped,
+    /// `Frame::from_normal` of the front normal (the same for every point), built once;
+    /// `frame.n` is the front normal.
+    frame: Frame,
+    /// The primitive's plane when its projection can be done inline
+    /// ([`Shape::plane`]); else the shape's own [`Shape::project`].
+    plane: Option<Plane>,
+    /// The plane's projection returns each of the region's points unchanged, bit for
+    /// bit ([`Plane::fixes_height`] of the region's exact height): it is skipped.
+    identity: bool,
+}
+
+#[derive(Clone, Copy, Debug)]
+enum Shipped {
+    Disk(DiskRegion),
+    Rectangle(RectangleRegion),
+}
+
+impl Start {
+    /// The start for `region` on `shape`.
+    fn new<R: Region + 'static>(region: &R, shape: &Arc<dyn Shape>) -> Self {
+        if region.whole_shape().is_some_and(|s| Arc::ptr_eq(s, shape)) {
+            return Start::Whole;
+        }
+        let any = region as &dyn Any;
+        let (shipped, normal, height) = if let Some(d) = any.downcast_ref::<DiskRegion>() {
+            (Shipped::Disk(*d), d.normal(), d.exact_height())
+        } else if let Some(r) = any.downcast_ref::<RectangleRegion>() {
+            (Shipped::Rectangle(*r), r.normal(), r.exact_height())
+        } else {
+            return Start::General;
+        };
+        let plane = shape.plane();
+        let identity = plane.is_some_and(|p| height.is_some_and(|z| p.fixes_height(z)));
+        Start::Flat(Flat {
+            region: shipped,
+            frame: Frame::from_normal(normal),
+            plane,
+            identity,
+        })
+    }
 }
 
 impl IrradianceMeter {
@@ -67,10 +127,10 @@ impl IrradianceMeter {
                 });
             }
         }
-        let whole = region.whole_shape().is_some_and(|s| Arc::ptr_eq(s, &shape));
+        let start = Start::new(&region, &shape);
         Ok(Self {
             area: region.area(),
-            whole,
+            start,
             region: Arc::new(region),
             primitive: on,
             shape,
@@ -105,27 +165,50 @@ impl IrradianceMeter {
         self.primitive
     }
 
-    fn surface_point(&self, p: DVec3) -> SurfacePoint {
-        SurfacePoint::from_shape(self.shape.project(p), self.primitive)
+    /// Whether its start skips the projection onto the primitive (for tests).
+    #[cfg(test)]
+    pub(super) fn skips_projection(&self) -> bool {
+        matches!(self.start, Start::Flat(Flat { identity: true, .. }))
     }
 
     /// A point of the region uniform by area, on the primitive.
-    #[inline]
+    #[inline(always)]
     fn sample_point(&self, u: DVec2) -> SurfacePoint {
-        if self.whole {
-            SurfacePoint::from_shape(self.shape.sample_area(u), self.primitive)
-        } else {
-            self.surface_point(self.region.sample(u))
-        }
+        let at = match &self.start {
+            Start::Whole => self.shape.sample_area(u),
+            Start::Flat(f) => {
+                let p = match &f.region {
+                    Shipped::Disk(d) => d.sample(u),
+                    Shipped::Rectangle(r) => r.sample(u),
+                };
+                match f.plane {
+                    Some(plane) if f.identity => plane.point(p),
+                    Some(plane) => plane.point(plane.project(p)),
+                    None => self.shape.project(p),
+                }
+            }
+            Start::General => self.shape.project(self.region.sample(u)),
+        };
+        SurfacePoint::from_shape(at, self.primitive)
     }
 
     /// The region's front normal at the point `x` of its primitive.
     #[inline]
     fn front_normal(&self, x: &SurfacePoint) -> DVec3 {
-        if self.whole {
-            x.normal
-        } else {
-            self.region.normal_at(x.point)
+        match &self.start {
+            Start::Whole => x.normal,
+            Start::Flat(f) => f.frame.n,
+            Start::General => self.region.normal_at(x.point),
+        }
+    }
+
+    /// The frame of the front normal at `x`: [`Frame::from_normal`], built once for a
+    /// flat region.
+    #[inline]
+    fn front_frame(&self, x: &SurfacePoint) -> Frame {
+        match &self.start {
+            Start::Flat(f) => f.frame,
+            _ => Frame::from_normal(self.front_normal(x)),
         }
     }
 }
@@ -193,8 +276,9 @@ impl Sensor for IrradianceMeter {
         u_direction: DVec2,
     ) -> Option<SensorRay> {
         let x = self.sample_point(u_position);
-        let n = self.front_normal(&x);
-        let w = Frame::from_normal(n).to_world(sample_cosine_hemisphere(u_direction));
+        let w = self
+            .front_frame(&x)
+            .to_world(sample_cosine_hemisphere(u_direction));
         Some(SensorRay {
             ray: x.spawn_unit(w),
             weight: PI,

@@ -36,6 +36,9 @@ pub struct PinholeCamera {
     half_width: f64,
     half_height: f64,
     pixel_area: f64,
+    /// A pixel's extent on the image plane, `(2 tan(fov/2)/width, 2 half_height/height)`,
+    /// computed once.
+    pixel_step: DVec2,
 }
 
 impl PinholeCamera {
@@ -94,6 +97,10 @@ impl PinholeCamera {
             half_width,
             half_height,
             pixel_area,
+            pixel_step: DVec2::new(
+                2.0 * half_width / width as f64,
+                2.0 * half_height / height as f64,
+            ),
         })
     }
 
@@ -140,10 +147,7 @@ impl PinholeCamera {
         if row >= self.height {
             return None;
         }
-        let p = DVec2::new(
-            2.0 * self.half_width / self.width as f64,
-            2.0 * self.half_height / self.height as f64,
-        );
+        let p = self.pixel_step;
         let x0 = -self.half_width + col as f64 * p.x;
         let y1 = self.half_height - row as f64 * p.y;
         Some((DVec2::new(x0, y1 - p.y), DVec2::new(x0 + p.x, y1)))
@@ -155,14 +159,20 @@ impl PinholeCamera {
         self.image_direction(j, u).map(DVec3::normalize)
     }
 
-    /// `forward + x right + y up` for the point `u` of pixel `j`'s patch (not unit).
+    /// `forward + x right + y up` for the point `u` of pixel `j`'s patch (not unit):
+    /// `x = −tan(fov/2) + (col + u₁) Δx`, `y = half_height − (row + u₂) Δy`.
+    #[inline]
     fn image_direction(&self, j: usize, u: DVec2) -> Option<DVec3> {
-        let (col, row) = (j % self.width, j / self.width);
+        // One pixel wide (the 1×1 camera): no division for the column and row.
+        let (col, row) = if self.width == 1 {
+            (0, j)
+        } else {
+            (j % self.width, j / self.width)
+        };
         if row >= self.height {
             return None;
         }
-        let px = 2.0 * self.half_width / self.width as f64;
-        let py = 2.0 * self.half_height / self.height as f64;
+        let (px, py) = (self.pixel_step.x, self.pixel_step.y);
         let x = -self.half_width + (col as f64 + u.x) * px;
         let y = self.half_height - (row as f64 + u.y) * py;
         Some(self.forward + x * self.right + y * self.up)

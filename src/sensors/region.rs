@@ -71,6 +71,21 @@ impl DiskRegion {
     pub fn radius(&self) -> f64 {
         self.warp.radius
     }
+
+    /// The `z` that every point of [`Region::sample`] has exactly, when the frame's
+    /// tangents have `s_z = t_z = 0`: `z = c_z + ((d₁ s_z + d₂ t_z) + 0·n_z)` adds a
+    /// signed zero to `c_z`, which is `c_z` for `c_z ≠ 0`, `+0` for `c_z = +0`, and `+0`
+    /// for `c_z = −0` when `n_z > 0` (the zero added is then `+0`).
+    pub(crate) fn exact_height(&self) -> Option<f64> {
+        let (f, cz) = (&self.frame, self.warp.center.z);
+        if f.s.z != 0.0 || f.t.z != 0.0 {
+            None
+        } else if cz != 0.0 {
+            Some(cz)
+        } else {
+            (cz.to_bits() == 0 || f.n.z > 0.0).then_some(0.0)
+        }
+    }
 }
 
 impl Region for DiskRegion {
@@ -81,6 +96,7 @@ impl Region for DiskRegion {
         self.warp.normal
     }
     /// [`UniformDisk`]'s point, in the frame built once.
+    #[inline]
     fn sample(&self, u: DVec2) -> DVec3 {
         let d = self.warp.radius * sample_uniform_disk_concentric(u);
         self.warp.center + self.frame.to_world(d.extend(0.0))
@@ -156,6 +172,20 @@ impl RectangleRegion {
     pub fn normal(&self) -> DVec3 {
         self.normal
     }
+
+    /// The `z` that every point of [`Region::sample`] has exactly (`u ∈ [0, 1)²`), when
+    /// `e₁_z = e₂_z = 0`: `z = (p₀_z + u₁ e₁_z) + u₂ e₂_z` is `p₀_z` for `p₀_z ≠ 0` and
+    /// `+0` for `p₀_z = +0`.
+    pub(crate) fn exact_height(&self) -> Option<f64> {
+        let (cz, a, b) = (self.warp.corner.z, self.warp.edge_u.z, self.warp.edge_v.z);
+        if a != 0.0 || b != 0.0 {
+            None
+        } else if cz != 0.0 {
+            Some(cz)
+        } else {
+            (cz.to_bits() == 0).then_some(0.0)
+        }
+    }
 }
 
 impl Region for RectangleRegion {
@@ -165,6 +195,7 @@ impl Region for RectangleRegion {
     fn normal_at(&self, _p: DVec3) -> DVec3 {
         self.normal
     }
+    #[inline]
     fn sample(&self, u: DVec2) -> DVec3 {
         self.warp.sample(u).map_or(self.warp.corner, |s| s.value)
     }

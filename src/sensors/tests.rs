@@ -288,3 +288,86 @@ fn a_meter_is_refused_on_a_scene_it_was_not_built_on() {
         .to_string();
     assert!(err.contains("does not lie flat"), "{err}");
 }
+
+/// The shipped regions' fast start (sampler without dispatch, frame built once, projection
+/// skipped where it is the identity) draws, bit for bit, what the general path draws:
+/// the same region behind a wrapper the meter does not recognise.
+#[test]
+fn flat_meter_starts_match_the_general_path() {
+    use crate::scene::bsdf::Lambertian;
+    use crate::scene::shape::{Disk, Parallelogram};
+    use crate::scene::{Primitive, SceneBuilder};
+    let mut b = SceneBuilder::new();
+    // z = 0 facing +z (the projection is the identity), z = 0.25 facing −z, and tilted.
+    let (corner, tilt) = (
+        DVec3::new(-2.0, -2.0, 0.0),
+        DVec3::new(0.3, -0.2, 1.0).normalize(),
+    );
+    let square = Parallelogram::new(corner, 4.0 * DVec3::X, 4.0 * DVec3::Y).unwrap();
+    let low = Disk::new(DVec3::new(0.0, 0.0, 0.25), -DVec3::Z, 2.0).unwrap();
+    let tilted = Disk::new(DVec3::new(0.1, 0.2, 3.0), tilt, 2.0).unwrap();
+    b.add(Primitive::new(square, Lambertian::new(0.5).unwrap()));
+    b.add(Primitive::new(low, Lambertian::new(0.5).unwrap()));
+    b.add(Primitive::new(tilted, Lambertian::new(0.5).unwrap()));
+    let scene = b.build().unwrap();
+    let disk = |c: DVec3, n: DVec3, r: f64| DiskRegion::new(c, n, r).unwrap();
+    let square = |c: DVec3, h: f64| RectangleRegion::square_xy(c, h).unwrap();
+    let disks = [
+        (0, disk(DVec3::new(0.2, -0.1, 0.0), DVec3::Z, 0.3)),
+        (0, disk(DVec3::ZERO, -DVec3::Z, 0.4)),
+        (1, disk(DVec3::new(0.1, 0.0, 0.25), -DVec3::Z, 0.5)),
+        (2, disk(DVec3::new(0.1, 0.2, 3.0), tilt, 0.7)),
+    ];
+    let squares = [
+        (0, square(DVec3::new(0.2, -0.1, 0.0), 0.25)),
+        (1, square(DVec3::new(0.0, 0.3, 0.25), 0.5)),
+    ];
+    let mut pairs = Vec::new();
+    for (on, d) in disks {
+        let on = PrimitiveId(on);
+        let general = IrradianceMeter::new(&scene, on, DiskOrRect(Box::new(d))).unwrap();
+        pairs.push((general, IrradianceMeter::new(&scene, on, d).unwrap()));
+    }
+    for (on, q) in squares {
+        let on = PrimitiveId(on);
+        let general = IrradianceMeter::new(&scene, on, DiskOrRect(Box::new(q))).unwrap();
+        pairs.push((general, IrradianceMeter::new(&scene, on, q).unwrap()));
+    }
+    // On z = 0 facing +z the projection is skipped; elsewhere it is kept.
+    let skipped: Vec<bool> = pairs.iter().map(|(_, m)| m.skips_projection()).collect();
+    assert_eq!(skipped, [true, true, false, false, true, false]);
+    assert!(pairs.iter().all(|(g, _)| !g.skips_projection()));
+    let from = DVec3::new(0.3, 0.1, 1.0);
+    for (general, shipped) in &pairs {
+        let name = general.name();
+        for i in 0..500 {
+            let u = DVec2::new((i as f64 * 0.618034) % 1.0, (i as f64 * 0.414214) % 1.0);
+            let v = DVec2::new((i as f64 * 0.7548777) % 1.0, (i as f64 * 0.5698403) % 1.0);
+            // Debug prints the sign of zero: the comparison is bit for bit.
+            let a = format!("{:?}", general.sample_ray(0, u, v));
+            assert_eq!(
+                a,
+                format!("{:?}", shipped.sample_ray(0, u, v)),
+                "{name}, u = {u}"
+            );
+            let c = format!("{:?}", general.sample_connection(from, u));
+            assert_eq!(
+                c,
+                format!("{:?}", shipped.sample_connection(from, u)),
+                "{name}"
+            );
+            let x = shipped.sample_ray(0, u, v).unwrap().start.unwrap();
+            for w in [v.extend(0.5).normalize(), -v.extend(0.5).normalize()] {
+                assert_eq!(
+                    general.start_importance(&x, w),
+                    shipped.start_importance(&x, w)
+                );
+                assert_eq!(general.importance(&x, w), shipped.importance(&x, w));
+            }
+            assert_eq!(
+                general.connection_pdf(from, &x),
+                shipped.connection_pdf(from, &x)
+            );
+        }
+    }
+}

@@ -64,6 +64,10 @@ impl Shape for Disk {
         self.plane.point(self.plane.project(p))
     }
 
+    fn plane(&self) -> Option<Plane> {
+        Some(self.plane)
+    }
+
     fn sample_area(&self, u: DVec2) -> ShapePoint {
         let d = sample_uniform_disk_concentric(u) * self.radius;
         let f = &self.frame;

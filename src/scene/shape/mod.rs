@@ -16,6 +16,7 @@ mod triangle;
 pub use aabox::AxisAlignedBox;
 pub use disk::Disk;
 pub use parallelogram::Parallelogram;
+pub use plane::Plane;
 pub use single::SinglePrecision;
 pub use sphere::Sphere;
 pub use triangle::Triangle;
@@ -89,6 +90,12 @@ pub trait Shape: Send + Sync + Debug {
     /// parallelograms and triangles. `None` where the shape offers none (the default), or
     /// from points where the sampler does not hold (see each shape).
     fn solid_angle_sampler(&self, _from: DVec3) -> Option<Subtended> {
+        None
+    }
+    /// The plane of a flat shape whose [`Shape::project`] is exactly
+    /// `plane.point(plane.project(p))`, so that a caller may do it inline; `None` (the
+    /// default) for any other shape.
+    fn plane(&self) -> Option<Plane> {
         None
     }
     /// Short name for reports.

@@ -108,6 +108,10 @@ impl Shape for Parallelogram {
         self.plane.point(self.plane.project(p))
     }
 
+    fn plane(&self) -> Option<Plane> {
+        Some(self.plane)
+    }
+
     fn sample_area(&self, u: DVec2) -> ShapePoint {
         let warp = UniformParallelogram {
             corner: self.corner,

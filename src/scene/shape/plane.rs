@@ -7,7 +7,7 @@ use glam::DVec3;
 /// A plane with unit normal `n` and offset `c = n·p₀`; `scale` is the magnitude of the
 /// primitive's defining points, part of every error bound.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct Plane {
+pub struct Plane {
     pub n: DVec3,
     pub c: f64,
     pub scale: f64,
@@ -42,6 +42,21 @@ impl Plane {
         p - self.n * (self.n.dot(p) - self.c)
     }
 
+    /// Whether [`Plane::project`] returns every point `(x, y, z)` with finite `x, y`
+    /// unchanged, bit for bit: `n = (+0, +0, 1)` and `z = c ≠ 0`, or `z = +0` with `c = ±0`
+    /// (then `n·p − c = +0` exactly, and `p − n·(+0) = p` even for `x = −0`).
+    pub fn fixes_height(&self, z: f64) -> bool {
+        let axis = self.n.x.to_bits() == 0 && self.n.y.to_bits() == 0 && self.n.z == 1.0;
+        let on = if z != 0.0 {
+            z.to_bits() == self.c.to_bits()
+        } else {
+            z.to_bits() == 0 && self.c == 0.0
+        };
+        axis && on
+    }
+
+    /// The shape point at `p` (on the plane): normal `n`, error bound
+    /// `64 ε (|p|∞ + scale)` (the shapes' offset bound).
     #[inline]
     pub fn point(&self, p: DVec3) -> ShapePoint {
         ShapePoint {

@@ -77,6 +77,10 @@ impl Shape for Triangle {
         self.plane.point(self.plane.project(p))
     }
 
+    fn plane(&self) -> Option<Plane> {
+        Some(self.plane)
+    }
+
     fn sample_area(&self, u: DVec2) -> ShapePoint {
         let b = sample_uniform_triangle(u);
         self.project(b.x * self.v[0] + b.y * self.v[1] + b.z * self.v[2])
