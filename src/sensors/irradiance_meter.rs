@@ -8,7 +8,7 @@ use super::error::{ClosedFormError, SensorError};
 use super::region::{DiskRegion, PrimitiveRegion, RectangleRegion, Region};
 use super::{Connection, Sensor, SensorDeltas, SensorRay, StartImportance};
 use crate::scene::named::AnalyticScene;
-use crate::scene::shape::{Plane, Shape};
+use crate::scene::shape::{Plane, Shape, ShapePoint};
 use crate::scene::{PrimitiveId, Scene, SurfacePoint};
 use crate::space::measure::area_to_solid_angle;
 use crate::space::sample::{cosine_hemisphere_projected_pdf, sample_cosine_hemisphere};
@@ -27,23 +27,14 @@ pub struct IrradianceMeter {
     primitive: PrimitiveId,
     shape: Arc<dyn Shape>,
     area: f64,
-    /// How start points are drawn, decided once at construction.
-    start: Start,
-}
-
-/// How the meter draws its points and finds their front normal.
-// Inline, not boxed: it is read on every path start.
-#[allow(clippy::large_enum_variant)]
-#[derive(Clone, Copy, Debug)]
-enum Start {
     /// The region is the whole primitive ([`Region::whole_shape`] is its shape): points
     /// are sampled on the shape directly and the front normal at a point of the
     /// primitive is the point's own normal (no projection).
-    Whole,
-    /// A shipped flat region (one front normal), sampled without dynamic dispatch.
-    Flat(Flat),
-    /// Any other region: its own sampler, the shape's projection, its `normal_at`.
-    General,
+    whole: bool,
+    /// A shipped flat region, decided once at construction: sampled without dynamic
+    /// dispatch, its frame built once. `None` for the whole primitive and for regions
+    /// of one's own (their sampler, the shape's projection, their `normal_at`).
+    flat: Option<Flat>,
 }
 
 /// A shipped region with one front normal, and what its points need on the primitive.
@@ -67,28 +58,39 @@ enum Shipped {
     Rectangle(RectangleRegion),
 }
 
-impl Start {
-    /// The start for `region` on `shape`.
-    fn new<R: Region + 'static>(region: &R, shape: &Arc<dyn Shape>) -> Self {
-        if region.whole_shape().is_some_and(|s| Arc::ptr_eq(s, shape)) {
-            return Start::Whole;
-        }
+impl Flat {
+    /// The fast start for `region` on `shape`, if `region` is a shipped flat one.
+    fn new<R: Region + 'static>(region: &R, shape: &Arc<dyn Shape>) -> Option<Self> {
         let any = region as &dyn Any;
         let (shipped, normal, height) = if let Some(d) = any.downcast_ref::<DiskRegion>() {
             (Shipped::Disk(*d), d.normal(), d.exact_height())
         } else if let Some(r) = any.downcast_ref::<RectangleRegion>() {
             (Shipped::Rectangle(*r), r.normal(), r.exact_height())
         } else {
-            return Start::General;
+            return None;
         };
         let plane = shape.plane();
         let identity = plane.is_some_and(|p| height.is_some_and(|z| p.fixes_height(z)));
-        Start::Flat(Flat {
+        Some(Flat {
             region: shipped,
             frame: Frame::from_normal(normal),
             plane,
             identity,
         })
+    }
+
+    /// A point of the region uniform by area, on the primitive `shape`.
+    #[inline(always)]
+    fn sample_point(&self, shape: &dyn Shape, u: DVec2) -> ShapePoint {
+        let p = match &self.region {
+            Shipped::Disk(d) => d.sample(u),
+            Shipped::Rectangle(r) => r.sample(u),
+        };
+        match self.plane {
+            Some(plane) if self.identity => plane.point(p),
+            Some(plane) => plane.point(plane.project(p)),
+            None => shape.project(p),
+        }
     }
 }
 
@@ -127,10 +129,15 @@ impl IrradianceMeter {
                 });
             }
         }
-        let start = Start::new(&region, &shape);
+        let whole = region.whole_shape().is_some_and(|s| Arc::ptr_eq(s, &shape));
         Ok(Self {
             area: region.area(),
-            start,
+            flat: if whole {
+                None
+            } else {
+                Flat::new(&region, &shape)
+            },
+            whole,
             region: Arc::new(region),
             primitive: on,
             shape,
@@ -168,26 +175,18 @@ impl IrradianceMeter {
     /// Whether its start skips the projection onto the primitive (for tests).
     #[cfg(test)]
     pub(super) fn skips_projection(&self) -> bool {
-        matches!(self.start, Start::Flat(Flat { identity: true, .. }))
+        self.flat.is_some_and(|f| f.identity)
     }
 
     /// A point of the region uniform by area, on the primitive.
-    #[inline(always)]
+    #[inline]
     fn sample_point(&self, u: DVec2) -> SurfacePoint {
-        let at = match &self.start {
-            Start::Whole => self.shape.sample_area(u),
-            Start::Flat(f) => {
-                let p = match &f.region {
-                    Shipped::Disk(d) => d.sample(u),
-                    Shipped::Rectangle(r) => r.sample(u),
-                };
-                match f.plane {
-                    Some(plane) if f.identity => plane.point(p),
-                    Some(plane) => plane.point(plane.project(p)),
-                    None => self.shape.project(p),
-                }
-            }
-            Start::General => self.shape.project(self.region.sample(u)),
+        let at = if self.whole {
+            self.shape.sample_area(u)
+        } else if let Some(f) = &self.flat {
+            f.sample_point(self.shape.as_ref(), u)
+        } else {
+            self.shape.project(self.region.sample(u))
         };
         SurfacePoint::from_shape(at, self.primitive)
     }
@@ -195,20 +194,12 @@ impl IrradianceMeter {
     /// The region's front normal at the point `x` of its primitive.
     #[inline]
     fn front_normal(&self, x: &SurfacePoint) -> DVec3 {
-        match &self.start {
-            Start::Whole => x.normal,
-            Start::Flat(f) => f.frame.n,
-            Start::General => self.region.normal_at(x.point),
-        }
-    }
-
-    /// The frame of the front normal at `x`: [`Frame::from_normal`], built once for a
-    /// flat region.
-    #[inline]
-    fn front_frame(&self, x: &SurfacePoint) -> Frame {
-        match &self.start {
-            Start::Flat(f) => f.frame,
-            _ => Frame::from_normal(self.front_normal(x)),
+        if self.whole {
+            x.normal
+        } else if let Some(f) = &self.flat {
+            f.frame.n
+        } else {
+            self.region.normal_at(x.point)
         }
     }
 }
@@ -275,10 +266,25 @@ impl Sensor for IrradianceMeter {
         u_position: DVec2,
         u_direction: DVec2,
     ) -> Option<SensorRay> {
-        let x = self.sample_point(u_position);
-        let w = self
-            .front_frame(&x)
-            .to_world(sample_cosine_hemisphere(u_direction));
+        // `sample_point` and `front_normal`, each branch once.
+        let cosine = |f: &Frame| f.to_world(sample_cosine_hemisphere(u_direction));
+        let (x, w) = if self.whole {
+            let x = SurfacePoint::from_shape(self.shape.sample_area(u_position), self.primitive);
+            (x, cosine(&Frame::from_normal(x.normal)))
+        } else if let Some(f) = &self.flat {
+            let x = f.sample_point(self.shape.as_ref(), u_position);
+            (
+                SurfacePoint::from_shape(x, self.primitive),
+                cosine(&f.frame),
+            )
+        } else {
+            let p = self.shape.project(self.region.sample(u_position));
+            let x = SurfacePoint::from_shape(p, self.primitive);
+            (
+                x,
+                cosine(&Frame::from_normal(self.region.normal_at(x.point))),
+            )
+        };
         Some(SensorRay {
             ray: x.spawn_unit(w),
             weight: PI,
