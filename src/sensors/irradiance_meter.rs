@@ -5,15 +5,16 @@
 
 use super::closed_form::{integrate_measurements, Missing};
 use super::error::{ClosedFormError, SensorError};
-use super::region::{PrimitiveRegion, Region};
+use super::region::{DiskRegion, PrimitiveRegion, RectangleRegion, Region};
 use super::{Connection, Sensor, SensorDeltas, SensorRay, StartImportance};
 use crate::scene::named::AnalyticScene;
-use crate::scene::shape::Shape;
+use crate::scene::shape::{Plane, Shape, ShapePoint};
 use crate::scene::{PrimitiveId, Scene, SurfacePoint};
 use crate::space::measure::area_to_solid_angle;
 use crate::space::sample::{cosine_hemisphere_projected_pdf, sample_cosine_hemisphere};
 use crate::space::Frame;
 use glam::{DVec2, DVec3};
+use std::any::Any;
 use std::f64::consts::PI;
 use std::sync::Arc;
 
@@ -30,6 +31,67 @@ pub struct IrradianceMeter {
     /// are sampled on the shape directly and the front normal at a point of the
     /// primitive is the point's own normal (no projection).
     whole: bool,
+    /// A shipped flat region, decided once at construction: sampled without dynamic
+    /// dispatch, its frame built once. `None` for the whole primitive and for regions
+    /// of one's own (their sampler, the shape's projection, their `normal_at`).
+    flat: Option<Flat>,
+}
+
+/// A shipped region with one front normal, and what its points need on the primitive.
+#[derive(Clone, Copy, Debug)]
+struct Flat {
+    region: Shipped,
+    /// `Frame::from_normal` of the front normal (the same for every point), built once;
+    /// `frame.n` is the front normal.
+    frame: Frame,
+    /// The primitive's plane when its projection can be done inline
+    /// ([`Shape::plane`]); else the shape's own [`Shape::project`].
+    plane: Option<Plane>,
+    /// The plane's projection returns each of the region's points unchanged, bit for
+    /// bit ([`Plane::fixes_height`] of the region's exact height): it is skipped.
+    identity: bool,
+}
+
+#[derive(Clone, Copy, Debug)]
+enum Shipped {
+    Disk(DiskRegion),
+    Rectangle(RectangleRegion),
+}
+
+impl Flat {
+    /// The fast start for `region` on `shape`, if `region` is a shipped flat one.
+    fn new<R: Region + 'static>(region: &R, shape: &Arc<dyn Shape>) -> Option<Self> {
+        let any = region as &dyn Any;
+        let (shipped, normal, height) = if let Some(d) = any.downcast_ref::<DiskRegion>() {
+            (Shipped::Disk(*d), d.normal(), d.exact_height())
+        } else if let Some(r) = any.downcast_ref::<RectangleRegion>() {
+            (Shipped::Rectangle(*r), r.normal(), r.exact_height())
+        } else {
+            return None;
+        };
+        let plane = shape.plane();
+        let identity = plane.is_some_and(|p| height.is_some_and(|z| p.fixes_height(z)));
+        Some(Flat {
+            region: shipped,
+            frame: Frame::from_normal(normal),
+            plane,
+            identity,
+        })
+    }
+
+    /// A point of the region uniform by area, on the primitive `shape`.
+    #[inline(always)]
+    fn sample_point(&self, shape: &dyn Shape, u: DVec2) -> ShapePoint {
+        let p = match &self.region {
+            Shipped::Disk(d) => d.sample(u),
+            Shipped::Rectangle(r) => r.sample(u),
+        };
+        match self.plane {
+            Some(plane) if self.identity => plane.point(p),
+            Some(plane) => plane.point(plane.project(p)),
+            None => shape.project(p),
+        }
+    }
 }
 
 impl IrradianceMeter {
@@ -70,6 +132,11 @@ impl IrradianceMeter {
         let whole = region.whole_shape().is_some_and(|s| Arc::ptr_eq(s, &shape));
         Ok(Self {
             area: region.area(),
+            flat: if whole {
+                None
+            } else {
+                Flat::new(&region, &shape)
+            },
             whole,
             region: Arc::new(region),
             primitive: on,
@@ -105,18 +172,23 @@ impl IrradianceMeter {
         self.primitive
     }
 
-    fn surface_point(&self, p: DVec3) -> SurfacePoint {
-        SurfacePoint::from_shape(self.shape.project(p), self.primitive)
+    /// Whether its start skips the projection onto the primitive (for tests).
+    #[cfg(test)]
+    pub(super) fn skips_projection(&self) -> bool {
+        self.flat.is_some_and(|f| f.identity)
     }
 
     /// A point of the region uniform by area, on the primitive.
     #[inline]
     fn sample_point(&self, u: DVec2) -> SurfacePoint {
-        if self.whole {
-            SurfacePoint::from_shape(self.shape.sample_area(u), self.primitive)
+        let at = if self.whole {
+            self.shape.sample_area(u)
+        } else if let Some(f) = &self.flat {
+            f.sample_point(self.shape.as_ref(), u)
         } else {
-            self.surface_point(self.region.sample(u))
-        }
+            self.shape.project(self.region.sample(u))
+        };
+        SurfacePoint::from_shape(at, self.primitive)
     }
 
     /// The region's front normal at the point `x` of its primitive.
@@ -124,6 +196,8 @@ impl IrradianceMeter {
     fn front_normal(&self, x: &SurfacePoint) -> DVec3 {
         if self.whole {
             x.normal
+        } else if let Some(f) = &self.flat {
+            f.frame.n
         } else {
             self.region.normal_at(x.point)
         }
@@ -192,9 +266,25 @@ impl Sensor for IrradianceMeter {
         u_position: DVec2,
         u_direction: DVec2,
     ) -> Option<SensorRay> {
-        let x = self.sample_point(u_position);
-        let n = self.front_normal(&x);
-        let w = Frame::from_normal(n).to_world(sample_cosine_hemisphere(u_direction));
+        // `sample_point` and `front_normal`, each branch once.
+        let cosine = |f: &Frame| f.to_world(sample_cosine_hemisphere(u_direction));
+        let (x, w) = if self.whole {
+            let x = SurfacePoint::from_shape(self.shape.sample_area(u_position), self.primitive);
+            (x, cosine(&Frame::from_normal(x.normal)))
+        } else if let Some(f) = &self.flat {
+            let x = f.sample_point(self.shape.as_ref(), u_position);
+            (
+                SurfacePoint::from_shape(x, self.primitive),
+                cosine(&f.frame),
+            )
+        } else {
+            let p = self.shape.project(self.region.sample(u_position));
+            let x = SurfacePoint::from_shape(p, self.primitive);
+            (
+                x,
+                cosine(&Frame::from_normal(self.region.normal_at(x.point))),
+            )
+        };
         Some(SensorRay {
             ray: x.spawn_unit(w),
             weight: PI,
