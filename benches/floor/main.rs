@@ -12,7 +12,9 @@
 //! thread (`CLOCK_THREAD_CPUTIME_ID`) over interleaved rounds of both, so that a busy
 //! machine slows both alike: it prints `ns/path` of each and `ratio = library/floor`.
 //! `cargo bench --bench floor -- --ratios` prints only the check and the ratios;
-//! `FLOOR_CASE=sphere/path_nee` keeps the cases whose name contains it.
+//! `-- --check` only the check (what `scripts/floor_instructions.sh` counts under
+//! callgrind, which the thread-CPU clock would stop); `FLOOR_CASE=sphere/path_nee` keeps
+//! the cases whose name contains it.
 
 mod loops;
 
@@ -224,6 +226,9 @@ fn main() {
         .filter(|c| c.name.contains(&only))
         .collect();
     check(&cases);
+    if std::env::args().any(|a| a == "--check") {
+        return;
+    }
     let only_ratios = std::env::args().any(|a| a == "--ratios");
     if !only_ratios {
         let mut c = Criterion::default()
