@@ -70,13 +70,21 @@ def die(code, msg):
 
 
 def llvm_env():
+    """The environment for Mitsuba: Dr.Jit pointed at a libLLVM >= 16. Left to itself it
+    loads the first libLLVM it finds, and with LLVM 14 or 15 its kernels fail to compile
+    ("LLVM ERROR: Cannot select ... fmaximum") in the middle of a render."""
     env = dict(os.environ)
     if not env.get("DRJIT_LIBLLVM_PATH"):
-        for cand in ("/usr/lib/x86_64-linux-gnu/libLLVM-19.so",
-                     "/usr/lib/llvm-19/lib/libLLVM-19.so"):
-            if os.path.exists(cand):
-                env["DRJIT_LIBLLVM_PATH"] = cand
-                break
+        for major in range(21, 15, -1):
+            for cand in ("/usr/lib/x86_64-linux-gnu/libLLVM-%d.so" % major,
+                         "/usr/lib/llvm-%d/lib/libLLVM-%d.so" % (major, major),
+                         "/usr/lib/llvm-%d/lib/libLLVM.so" % major):
+                if os.path.exists(cand):
+                    env["DRJIT_LIBLLVM_PATH"] = cand
+                    return env
+        die(3, "no libLLVM >= 16 found (Mitsuba's LLVM variants fail to compile their "
+               "kernels with LLVM 14 or 15): apt-get install libllvm19, or set "
+               "DRJIT_LIBLLVM_PATH to one.")
     return env
 
 
