@@ -102,7 +102,8 @@ pub fn sample_particle(
         let x = SurfacePoint::from_shape(shape.sample_area(u_position), id);
         let local = sample_cosine_hemisphere(u_direction);
         let w = Frame::from_normal(x.normal).to_world(local);
-        let scale = 1.0 / (pmf * shape.pdf_area());
+        // `1/|A|` cached at build (the shape's own `pdf_area`, without the call).
+        let scale = 1.0 / (pmf * scene.pdf_area(id));
         return Some(Particle {
             ray: x.spawn(w),
             weight: PI * scene.le(&x, w) * scale,

@@ -9,7 +9,7 @@
 //! sampling: `f_s* |cos θ| G We / p`), and MIS of that connection with particles that
 //! land on the sensor by BSDF sampling (Veach 1997, ch. 9).
 
-use super::emission::{sample_particle, total_power, ParticleOrigin};
+use super::emission::{sample_particle, ParticleOrigin};
 use super::estimator::{Applicability, Estimator};
 use super::mis::Heuristic;
 use super::rules::{Exact, Rules};
@@ -18,7 +18,7 @@ use super::walk::{NextEvent, Walk};
 use super::Diagnostic;
 use crate::scene::bsdf::Transport;
 use crate::scene::emitter::DeltaKind;
-use crate::scene::{Scene, SurfacePoint};
+use crate::scene::{PrimitiveId, Scene, SurfacePoint};
 use crate::sensors::{Connection, Sensor};
 use crate::space::Ray;
 use crate::Generator;
@@ -74,15 +74,18 @@ impl ParticleTracer {
     /// The MIS weight of a connection of density `p_connect` against drawing its
     /// direction with density `p_direction` (both in solid angle).
     #[inline]
+    /// `p_direction` is asked only when the weight needs it (MIS against a connection
+    /// of finite density).
     fn connection_weight(
         &self,
         rules: &impl Rules,
         p_connect: Option<f64>,
-        p_direction: f64,
+        p_direction: impl FnOnce() -> f64,
     ) -> f64 {
         let (NextEvent::Mis(h), Some(p)) = (&self.walk.next_event, p_connect) else {
             return 1.0;
         };
+        let p_direction = p_direction();
         if self.walk.skips.single_strategy_mis && p_direction == 0.0 {
             return 1.0;
         }
@@ -116,10 +119,6 @@ impl ParticleTracer {
         }
     }
 
-    fn connects(&self, sensor: &dyn Sensor) -> bool {
-        !matches!(self.walk.next_event, NextEvent::None) && !sensor.deltas().direction
-    }
-
     /// Connects the light vertex of a particle to the sensor (bounce 0).
     fn connect_origin(
         &self,
@@ -133,15 +132,16 @@ impl ParticleTracer {
         let u = DVec2::new(rng.random(), rng.random());
         match *origin {
             ParticleOrigin::Surface { x, scale } => {
-                let Some(c) = sensor.sample_connection(x.point, u) else {
+                let connection = sensor.sample_connection(x.point, u);
+                let Some(c) = &connection else {
                     return true;
                 };
                 let le = scene.le(&x, c.direction);
-                if le == 0.0 || !self.visible(scene, &x, &c) {
+                if le == 0.0 || !self.visible(scene, &x, c) {
                     return true;
                 }
                 let cos = x.normal.dot(c.direction).abs();
-                let p_dir = cos * std::f64::consts::FRAC_1_PI;
+                let p_dir = || cos * std::f64::consts::FRAC_1_PI;
                 let w = self.connection_weight(rules, c.pdf, p_dir);
                 let g = rules.connection_cosine(cos);
                 out.add_bounce(c.measurement, 0, scale * le * g * c.importance * w);
@@ -169,7 +169,7 @@ impl ParticleTracer {
                 let i = scene.delta_lights()[light]
                     .intensity(c.direction)
                     .unwrap_or(0.0);
-                let p_dir = crate::space::sample::uniform_sphere_pdf();
+                let p_dir = crate::space::sample::uniform_sphere_pdf;
                 let w = self.connection_weight(rules, c.pdf, p_dir);
                 out.add_bounce(c.measurement, 0, scale * i * c.importance * w);
                 true
@@ -262,16 +262,18 @@ impl ParticleTracer {
     ) {
         let walk = &self.walk;
         let mut r = rng.for_path();
-        if total_power(scene) <= 0.0 {
-            return;
-        }
+        // `sample_particle` returns `None` when `Σ Φ ≤ 0`.
         let u_select: f64 = r.random();
         let u_position = DVec2::new(r.random(), r.random());
         let u_direction = DVec2::new(r.random(), r.random());
         let Some(p) = sample_particle(scene, u_select, u_position, u_direction) else {
             return;
         };
-        let connects = self.connects(sensor);
+        // One `deltas` call per path: a connection needs no delta in direction; a sensor
+        // with a delta in position is never landed on (`Sensor::importance` is `None`).
+        let deltas = sensor.deltas();
+        let connects = !matches!(walk.next_event, NextEvent::None) && !deltas.direction;
+        let lands = !deltas.position && !deltas.direction;
         let mut connected =
             connects && self.connect_origin(rules, scene, sensor, &p.origin, &mut r, out);
         let beta0 = p.weight;
@@ -281,10 +283,11 @@ impl ParticleTracer {
         let mut p_direction = p.direction_pdf;
         let limit = walk.depth_limit(rules);
         let mut depth = 0;
+        let mut flags: Option<(PrimitiveId, bool, bool)> = None;
         while let Some(hit) = scene.intersect(&ray, f64::INFINITY) {
             let x = hit.surface;
             let w_came = -ray.direction;
-            if let Some((j, we)) = sensor.importance(&x, w_came) {
+            if let Some((j, we)) = lands.then(|| sensor.importance(&x, w_came)).flatten() {
                 let w = if connected {
                     self.landing_weight(rules, sensor, from, &x, p_direction)
                 } else {
@@ -298,7 +301,20 @@ impl ParticleTracer {
                 break;
             }
             let bsdf = scene.bsdf(&x);
-            if walk.skips.dead_bounces && bsdf.is_black() {
+            // Whether the vertex ends the walk (a black BSDF) or connects (not a delta
+            // BSDF): asked of the BSDF once per run of vertices on the same primitive.
+            let (dead, connects_here) = match flags {
+                Some((id, dead, here)) if id == x.primitive => (dead, here),
+                _ => {
+                    let f = (
+                        walk.skips.dead_bounces && bsdf.is_black(),
+                        connects && !bsdf.is_delta(),
+                    );
+                    flags = Some((x.primitive, f.0, f.1));
+                    f
+                }
+            };
+            if dead {
                 break;
             }
             let frame = scene.frame(&x);
@@ -307,15 +323,16 @@ impl ParticleTracer {
             let adjoint = |wn: DVec3| rules.adjoint_bsdf(bsdf, wn, wc);
             // No connection from a delta vertex (f_s* has no value at the sensor's
             // direction); a landing after one is BSDF sampling's alone.
-            let connects_here = connects && !bsdf.is_delta();
             if connects_here {
                 let u = DVec2::new(r.random(), r.random());
-                if let Some(c) = sensor.sample_connection(x.point, u) {
+                let connection = sensor.sample_connection(x.point, u);
+                if let Some(c) = &connection {
                     let wn = frame.to_local(c.direction);
                     let f = adjoint(wn);
-                    if f != 0.0 && self.visible(scene, &x, &c) {
+                    if f != 0.0 && self.visible(scene, &x, c) {
                         let cos = wn.z.abs();
-                        let p_dir = walk.directions.pdf(bsdf, wc, wn, Transport::Importance) * cos;
+                        let p_dir =
+                            || walk.directions.pdf(bsdf, wc, wn, Transport::Importance) * cos;
                         let g = rules.connection_cosine(cos);
                         let w = self.connection_weight(rules, c.pdf, p_dir);
                         out.add_bounce(c.measurement, depth + 1, beta * f * g * c.importance * w);

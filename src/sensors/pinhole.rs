@@ -185,20 +185,30 @@ impl PinholeCamera {
     /// `We_j(ω) = 1/(A_j cos⁴θ)` for the pixel `j` whose patch `ω` passes through, with
     /// `j`; `None` behind the camera or off the image.
     pub fn we(&self, direction: DVec3) -> Option<(usize, f64)> {
+        self.we_cos(direction).map(|(j, we, _, _)| (j, we))
+    }
+
+    /// [`PinholeCamera::we`] with `cos θ = ω·forward/|ω|` and `|ω|` as computed for it.
+    #[inline]
+    fn we_cos(&self, direction: DVec3) -> Option<(usize, f64, f64, f64)> {
         let z = direction.dot(self.forward);
         if z <= 0.0 {
             return None;
         }
         let x = direction.dot(self.right) / z;
         let y = direction.dot(self.up) / z;
-        let col = ((x + self.half_width) / (2.0 * self.half_width) * self.width as f64).floor();
-        let row = ((self.half_height - y) / (2.0 * self.half_height) * self.height as f64).floor();
+        // Column and row are `⌊c⌋` and `⌊r⌋`; for an integer `n`, `0 ≤ ⌊c⌋ < n` exactly
+        // when `0 ≤ c < n` (NaN fails both), and `⌊c⌋ = trunc(c)` for `c ≥ 0`, so the
+        // test needs no floor and the cast to an index truncates.
+        let col = (x + self.half_width) / (2.0 * self.half_width) * self.width as f64;
+        let row = (self.half_height - y) / (2.0 * self.half_height) * self.height as f64;
         if !(col >= 0.0 && row >= 0.0 && col < self.width as f64 && row < self.height as f64) {
             return None;
         }
-        let cos = z / direction.length();
+        let length = direction.length();
+        let cos = z / length;
         let j = row as usize * self.width + col as usize;
-        Some((j, 1.0 / (self.pixel_area * cos * cos * cos * cos)))
+        Some((j, 1.0 / (self.pixel_area * cos * cos * cos * cos), cos, length))
     }
 }
 
@@ -253,9 +263,8 @@ impl Sensor for PinholeCamera {
     fn sample_connection(&self, from: DVec3, _u: DVec2) -> Option<Connection> {
         let v = from - self.position;
         let d2 = v.length_squared();
-        let (j, we) = self.we(v)?;
-        let distance = d2.sqrt();
-        let cos = v.dot(self.forward) / distance;
+        // `|v| = √(v·v)` and `cos θ = v·forward/|v|`, as `we` computes them.
+        let (j, we, cos, distance) = self.we_cos(v)?;
         Some(Connection {
             point: self.position,
             surface: None,
