@@ -16,7 +16,7 @@ use super::rules::{Exact, Rules};
 use super::splats::Splats;
 use super::walk::{NextEvent, Walk};
 use super::Diagnostic;
-use crate::scene::bsdf::Transport;
+use crate::scene::bsdf::{Bsdf, Transport};
 use crate::scene::emitter::DeltaKind;
 use crate::scene::{PrimitiveId, Scene, SurfacePoint};
 use crate::sensors::{Connection, Sensor};
@@ -283,7 +283,8 @@ impl ParticleTracer {
         let mut p_direction = p.direction_pdf;
         let limit = walk.depth_limit(rules);
         let mut depth = 0;
-        let mut flags: Option<(PrimitiveId, bool, bool)> = None;
+        let mut material: Option<(PrimitiveId, &dyn Bsdf, bool, bool)> = None;
+        let directions = walk.directions.as_ref();
         while let Some(hit) = scene.intersect(&ray, f64::INFINITY) {
             let x = hit.surface;
             let w_came = -ray.direction;
@@ -300,18 +301,17 @@ impl ParticleTracer {
             if limit.is_some_and(|k| depth >= k) {
                 break;
             }
-            let bsdf = scene.bsdf(&x);
-            // Whether the vertex ends the walk (a black BSDF) or connects (not a delta
-            // BSDF): asked of the BSDF once per run of vertices on the same primitive.
-            let (dead, connects_here) = match flags {
-                Some((id, dead, here)) if id == x.primitive => (dead, here),
+            // The BSDF, whether the vertex ends the walk (a black BSDF) and whether it
+            // connects (not a delta BSDF): looked up once per run of vertices on the same
+            // primitive.
+            let (bsdf, dead, connects_here) = match material {
+                Some((id, bsdf, dead, here)) if id == x.primitive => (bsdf, dead, here),
                 _ => {
-                    let f = (
-                        walk.skips.dead_bounces && bsdf.is_black(),
-                        connects && !bsdf.is_delta(),
-                    );
-                    flags = Some((x.primitive, f.0, f.1));
-                    f
+                    let bsdf = scene.bsdf(&x);
+                    let dead = walk.skips.dead_bounces && bsdf.is_black();
+                    let here = connects && !bsdf.is_delta();
+                    material = Some((x.primitive, bsdf, dead, here));
+                    (bsdf, dead, here)
                 }
             };
             if dead {
@@ -331,8 +331,7 @@ impl ParticleTracer {
                     let f = adjoint(wn);
                     if f != 0.0 && self.visible(scene, &x, c) {
                         let cos = wn.z.abs();
-                        let p_dir =
-                            || walk.directions.pdf(bsdf, wc, wn, Transport::Importance) * cos;
+                        let p_dir = || directions.pdf(bsdf, wc, wn, Transport::Importance) * cos;
                         let g = rules.connection_cosine(cos);
                         let w = self.connection_weight(rules, c.pdf, p_dir);
                         out.add_bounce(c.measurement, depth + 1, beta * f * g * c.importance * w);
@@ -341,9 +340,7 @@ impl ParticleTracer {
             }
             connected = connects_here;
             let u = DVec2::new(r.random(), r.random());
-            let Some(s) =
-                rules.scatter(walk.directions.as_ref(), bsdf, wc, u, Transport::Importance)
-            else {
+            let Some(s) = rules.scatter(directions, bsdf, wc, u, Transport::Importance) else {
                 break;
             };
             // A delta lobe's adjoint mass comes with the sample (importance mode).

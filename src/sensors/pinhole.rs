@@ -208,7 +208,12 @@ impl PinholeCamera {
         let length = direction.length();
         let cos = z / length;
         let j = row as usize * self.width + col as usize;
-        Some((j, 1.0 / (self.pixel_area * cos * cos * cos * cos), cos, length))
+        Some((
+            j,
+            1.0 / (self.pixel_area * cos * cos * cos * cos),
+            cos,
+            length,
+        ))
     }
 }
 
