@@ -39,6 +39,10 @@ pub struct PinholeCamera {
     /// A pixel's extent on the image plane, `(2 tan(fov/2)/width, 2 half_height/height)`,
     /// computed once.
     pixel_step: DVec2,
+    /// `(2 tan(fov/2), 2 half_height)` and `(width, height)` as floats, for
+    /// [`PinholeCamera::we`]'s pixel test, computed once.
+    image_extent: DVec2,
+    resolution: DVec2,
 }
 
 impl PinholeCamera {
@@ -101,6 +105,8 @@ impl PinholeCamera {
                 2.0 * half_width / width as f64,
                 2.0 * half_height / height as f64,
             ),
+            image_extent: DVec2::new(2.0 * half_width, 2.0 * half_height),
+            resolution: DVec2::new(width as f64, height as f64),
         })
     }
 
@@ -195,14 +201,19 @@ impl PinholeCamera {
         if z <= 0.0 {
             return None;
         }
-        let x = direction.dot(self.right) / z;
-        let y = direction.dot(self.up) / z;
         // Column and row are `⌊c⌋` and `⌊r⌋`; for an integer `n`, `0 ≤ ⌊c⌋ < n` exactly
         // when `0 ≤ c < n` (NaN fails both), and `⌊c⌋ = trunc(c)` for `c ≥ 0`, so the
-        // test needs no floor and the cast to an index truncates.
-        let col = (x + self.half_width) / (2.0 * self.half_width) * self.width as f64;
-        let row = (self.half_height - y) / (2.0 * self.half_height) * self.height as f64;
-        if !(col >= 0.0 && row >= 0.0 && col < self.width as f64 && row < self.height as f64) {
+        // test needs no floor and the cast to an index truncates. The row is not
+        // computed for a direction off the image's width.
+        let (extent, n) = (self.image_extent, self.resolution);
+        let x = direction.dot(self.right) / z;
+        let col = (x + self.half_width) / extent.x * n.x;
+        if !(col >= 0.0 && col < n.x) {
+            return None;
+        }
+        let y = direction.dot(self.up) / z;
+        let row = (self.half_height - y) / extent.y * n.y;
+        if !(row >= 0.0 && row < n.y) {
             return None;
         }
         let length = direction.length();
