@@ -130,24 +130,24 @@ impl ParticleTracer {
         out: &mut Splats,
     ) -> bool {
         let u = DVec2::new(rng.random(), rng.random());
-        match *origin {
+        match origin {
             ParticleOrigin::Surface { x, scale } => {
                 let connection = sensor.sample_connection(x.point, u);
                 let Some(c) = &connection else {
                     return true;
                 };
-                let le = scene.le(&x, c.direction);
-                if le == 0.0 || !self.visible(scene, &x, c) {
+                let le = scene.le(x, c.direction);
+                if le == 0.0 || !self.visible(scene, x, c) {
                     return true;
                 }
                 let cos = x.normal.dot(c.direction).abs();
                 let p_dir = || cos * std::f64::consts::FRAC_1_PI;
                 let w = self.connection_weight(rules, c.pdf, p_dir);
                 let g = rules.connection_cosine(cos);
-                out.add_bounce(c.measurement, 0, scale * le * g * c.importance * w);
+                out.add_bounce(c.measurement, 0, *scale * le * g * c.importance * w);
                 true
             }
-            ParticleOrigin::Point {
+            &ParticleOrigin::Point {
                 position,
                 light,
                 scale,
@@ -361,8 +361,11 @@ impl ParticleTracer {
                 Some(factor) => beta *= factor,
                 None => break,
             }
-            p_direction = s.pdf * s.direction.z.abs();
-            from = x.point;
+            // What a landing's weight reads (no landing on a sensor with a delta).
+            if lands {
+                p_direction = s.pdf * s.direction.z.abs();
+                from = x.point;
+            }
             ray = x.spawn(frame.to_world(s.direction));
         }
     }
