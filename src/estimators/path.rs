@@ -13,7 +13,7 @@ use super::splats::Splats;
 use super::walk::{NextEvent, Walk};
 use super::Diagnostic;
 use crate::scene::bsdf::Transport;
-use crate::scene::{Scene, SurfacePoint};
+use crate::scene::{Scene, SurfacePoint, VertexInfo};
 use crate::sensors::{Sensor, SensorRay};
 use crate::Generator;
 use glam::{DVec2, DVec3};
@@ -136,21 +136,22 @@ impl PathTracer {
         scene: &Scene,
         prev: &Option<Previous>,
         x: &SurfacePoint,
+        info: &VertexInfo,
         wo: DVec3,
         add: impl FnOnce(f64, f64),
     ) {
         let after_next_event = prev.is_some_and(|p| p.next_event);
         if after_next_event && matches!(self.walk.next_event, NextEvent::Always) {
-            let w = rules.found_after_next_event(scene.emitter_pmf(x.primitive) != 0.0);
+            let w = rules.found_after_next_event(info.selectable);
             if w != 0.0 {
-                let le = scene.le(x, wo);
+                let le = scene.le_at(info, x, wo);
                 if le != 0.0 {
                     add(w, le);
                 }
             }
             return;
         }
-        let le = scene.le(x, wo);
+        let le = scene.le_at(info, x, wo);
         if le != 0.0 {
             let w = self.emission_weight(rules, scene, prev, x);
             if w != 0.0 {
@@ -250,22 +251,23 @@ impl PathTracer {
         let mut depth = 0;
         while let Some(hit) = scene.intersect(&ray, f64::INFINITY) {
             let x = hit.surface;
+            let info = scene.vertex_info(x.primitive);
             let wo = -ray.direction;
-            self.add_emission(rules, scene, &prev, &x, wo, |w, le| {
+            self.add_emission(rules, scene, &prev, &x, info, wo, |w, le| {
                 out.add_bounce(j, depth, beta * w * le)
             });
             if limit.is_some_and(|k| depth >= k) {
                 break;
             }
-            let bsdf = scene.bsdf(&x);
-            if walk.skips.dead_bounces && bsdf.is_black() {
+            if walk.skips.dead_bounces && info.black {
                 break;
             }
+            let bsdf = scene.bsdf(&x);
             let frame = scene.frame(&x);
             let wo_local = frame.to_local(wo);
             // A delta BSDF has no value at a light sample's direction: no next event there,
             // and what the drawn direction finds is BSDF sampling's alone.
-            let next_event_here = next_event && !bsdf.is_delta();
+            let next_event_here = next_event && !info.delta;
             if next_event_here {
                 let d = self.direct(
                     rules,

@@ -4,7 +4,7 @@ use super::bsdf::Bsdf;
 use super::emitter::{DeltaKind, DeltaLight, DiffuseEmission};
 use super::error::{SceneError, SceneResult};
 use super::features::SceneFeatures;
-use super::model::{Primitive, Radiance, Scene};
+use super::model::{Primitive, Radiance, Scene, VertexInfo};
 use super::shape::AxisAlignedBox;
 use super::surface::PrimitiveId;
 use std::sync::Arc;
@@ -139,7 +139,19 @@ impl SceneBuilder {
             }
             _ => None,
         };
-        let radiance = self.primitives.iter().map(Radiance::of).collect();
+        let radiance: Vec<Radiance> = self.primitives.iter().map(Radiance::of).collect();
+        let vertex_info = self
+            .primitives
+            .iter()
+            .zip(&radiance)
+            .zip(&pmf)
+            .map(|((p, &radiance), &pmf)| VertexInfo {
+                radiance,
+                selectable: pmf != 0.0,
+                black: p.bsdf.is_black(),
+                delta: p.bsdf.is_delta(),
+            })
+            .collect();
         let pdf_area = self.primitives.iter().map(|p| p.shape.pdf_area()).collect();
         Ok(Scene {
             primitives: self.primitives,
@@ -152,6 +164,7 @@ impl SceneBuilder {
             last_emitter,
             single_emitter,
             radiance,
+            vertex_info,
             pdf_area,
             delta_power,
         })

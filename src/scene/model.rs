@@ -4,7 +4,7 @@
 use super::bsdf::Bsdf;
 use super::emitter::{DeltaIncidence, DeltaLight, Emission};
 use super::features::SceneFeatures;
-use super::shape::Shape;
+use super::shape::{Shape, ShapeHit};
 use super::surface::{Hit, PrimitiveId, SurfacePoint};
 use crate::space::{Frame, Ray};
 use glam::{DVec2, DVec3};
@@ -59,6 +59,18 @@ impl Radiance {
     }
 }
 
+/// What a walk reads of a primitive at every vertex, read once at build so that a
+/// bounce takes it with one lookup and no call: its [`Radiance`], whether
+/// [`Scene::select_emitter`] can pick it (`Φ_k / Σ Φ ≠ 0`), and its BSDF's
+/// [`Bsdf::is_black`] and [`Bsdf::is_delta`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct VertexInfo {
+    pub(crate) radiance: Radiance,
+    pub(crate) selectable: bool,
+    pub(crate) black: bool,
+    pub(crate) delta: bool,
+}
+
 /// A scene; build one with [`crate::scene::SceneBuilder`] or take a named scene.
 #[derive(Clone, Debug)]
 pub struct Scene {
@@ -82,6 +94,9 @@ pub struct Scene {
     pub(crate) single_emitter: Option<(PrimitiveId, f64)>,
     /// Each primitive's [`Radiance`], for [`Scene::le`].
     pub(crate) radiance: Vec<Radiance>,
+    /// Each primitive's [`VertexInfo`] (its `radiance` and `selectable` agree with
+    /// `radiance` and `pmf`).
+    pub(crate) vertex_info: Vec<VertexInfo>,
     /// Each primitive's [`Shape::pdf_area`], read once (light sampling by area needs it
     /// per sample).
     pub(crate) pdf_area: Vec<f64>,
@@ -186,18 +201,25 @@ impl Scene {
         out
     }
 
-    /// The first hit with `t ∈ (0, t_max)` over all primitives.
+    /// The first hit with `t ∈ (0, t_max)` over all primitives (the nearest shape hit
+    /// kept with its index, the [`Hit`] built once).
     #[inline]
     pub fn intersect(&self, ray: &Ray, t_max: f64) -> Option<Hit> {
-        let mut best: Option<Hit> = None;
+        if let [p] = self.primitives.as_slice() {
+            return p
+                .shape
+                .intersect(ray, t_max)
+                .map(|h| Hit::from_shape(h, PrimitiveId(0)));
+        }
+        let mut best: Option<(ShapeHit, usize)> = None;
         let mut t_max = t_max;
         for (i, p) in self.primitives.iter().enumerate() {
             if let Some(h) = p.shape.intersect(ray, t_max) {
                 t_max = h.t;
-                best = Some(Hit::from_shape(h, PrimitiveId(i)));
+                best = Some((h, i));
             }
         }
-        best
+        best.map(|(h, i)| Hit::from_shape(h, PrimitiveId(i)))
     }
 
     /// Ray casting `x_M(x, ω)` from a surface point (Veach 1997, §4.2; the note's `G`).
@@ -259,6 +281,28 @@ impl Scene {
             .emission
             .as_ref()
             .map_or(0.0, |e| e.radiance(x.normal, direction))
+    }
+
+    /// [`Scene::le`] with the primitive's [`VertexInfo`] already read.
+    #[inline]
+    pub(crate) fn le_at(&self, info: &VertexInfo, x: &SurfacePoint, direction: DVec3) -> f64 {
+        match info.radiance {
+            Radiance::Front(le) => {
+                if x.normal.dot(direction) > 0.0 {
+                    le
+                } else {
+                    0.0
+                }
+            }
+            Radiance::Black => 0.0,
+            Radiance::Other => self.le_by_emission(x, direction),
+        }
+    }
+
+    /// Primitive `id`'s [`VertexInfo`].
+    #[inline]
+    pub(crate) fn vertex_info(&self, id: PrimitiveId) -> &VertexInfo {
+        &self.vertex_info[id.0]
     }
 
     /// How [`Scene::le`] evaluates primitive `id`'s emission.
