@@ -247,6 +247,9 @@ impl PathTracer {
             });
         }
         let limit = walk.depth_limit(rules);
+        // Read once a path: the direction sampler and the roulette.
+        let directions = walk.directions.as_ref();
+        let roulette = walk.roulette_plan();
         let mut ray = sr.ray;
         let mut depth = 0;
         while let Some(hit) = scene.intersect(&ray, f64::INFINITY) {
@@ -277,7 +280,7 @@ impl PathTracer {
                         let wi = frame.to_local(wi);
                         let f = bsdf.eval(wi, wo_local);
                         let pdf = if mis && f != 0.0 {
-                            walk.directions.pdf(bsdf, wo_local, wi, Transport::Radiance)
+                            directions.pdf(bsdf, wo_local, wi, Transport::Radiance)
                         } else {
                             0.0
                         };
@@ -291,7 +294,7 @@ impl PathTracer {
             }
             let u = DVec2::new(rng.random(), rng.random());
             let Some(s) = rules.scatter(
-                walk.directions.as_ref(),
+                directions,
                 bsdf,
                 wo_local,
                 u,
@@ -307,16 +310,19 @@ impl PathTracer {
                 out.add_bounce(j, depth, f64::NAN);
                 break;
             }
-            match walk.roulette(rules, beta / beta0, depth, rng.random()) {
+            match roulette.play(rules, beta / beta0, depth, rng.random()) {
                 Some(factor) => beta *= factor,
                 None => break,
             }
             let wi = frame.to_world(s.direction);
-            prev = Some(Previous {
-                point: x.point,
-                pdf: s.pdf * s.direction.z.abs(),
-                next_event: next_event_here,
-            });
+            // Without next events `prev` is read as `None` would be: it stays `None`.
+            if next_event {
+                prev = Some(Previous {
+                    point: x.point,
+                    pdf: s.pdf * s.direction.z.abs(),
+                    next_event: next_event_here,
+                });
+            }
             ray = x.spawn_unit(wi);
         }
     }

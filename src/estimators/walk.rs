@@ -13,7 +13,7 @@ use super::directions::{BsdfSampling, DirectionSampler, UniformProjected};
 use super::estimate::Diagnostic;
 use super::mis::Heuristic;
 use super::options::Skips;
-use super::roulette::RussianRoulette;
+use super::roulette::{RussianRoulette, SurvivalRule};
 use super::rules::Rules;
 use crate::scene::Scene;
 use std::sync::Arc;
@@ -82,17 +82,18 @@ impl Walk {
         depth: usize,
         u: f64,
     ) -> Option<f64> {
-        let Some(rr) = &self.roulette else {
-            return Some(1.0);
-        };
-        if depth < rr.start_depth {
-            return Some(1.0);
-        }
-        let q = rr.rule.survival(relative, depth);
-        if u >= q || q.is_nan() {
-            return None;
-        }
-        Some(rules.survivor_factor(q))
+        self.roulette_plan().play(rules, relative, depth, u)
+    }
+
+    /// The roulette's start depth and rule, read once (a path reads them once, not per
+    /// bounce).
+    #[inline]
+    pub(crate) fn roulette_plan(&self) -> RoulettePlan<'_> {
+        RoulettePlan(
+            self.roulette
+                .as_ref()
+                .map(|rr| (rr.start_depth, rr.rule.as_ref())),
+        )
     }
 
     pub(crate) fn describe(&self) -> String {
@@ -140,6 +141,36 @@ impl Walk {
                 rr.rule.name()
             )
         })
+    }
+}
+
+/// A walk's Russian roulette as read once: its start depth and survival rule (`None`:
+/// no roulette). [`RoulettePlan::play`] is [`Walk::roulette`].
+#[derive(Clone, Copy)]
+pub(crate) struct RoulettePlan<'a>(Option<(usize, &'a dyn SurvivalRule)>);
+
+impl RoulettePlan<'_> {
+    /// After `depth` bounces at relative throughput `relative`: the survivor's factor
+    /// `1/q` (Arvo & Kirk 1990) with `q` the rule's survival, or `None` when `u ≥ q`.
+    #[inline]
+    pub(crate) fn play(
+        self,
+        rules: &impl Rules,
+        relative: f64,
+        depth: usize,
+        u: f64,
+    ) -> Option<f64> {
+        let Some((start_depth, rule)) = self.0 else {
+            return Some(1.0);
+        };
+        if depth < start_depth {
+            return Some(1.0);
+        }
+        let q = rule.survival(relative, depth);
+        if u >= q || q.is_nan() {
+            return None;
+        }
+        Some(rules.survivor_factor(q))
     }
 }
 
