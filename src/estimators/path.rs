@@ -124,19 +124,18 @@ impl PathTracer {
         total
     }
 
-    /// The weight `w` and `Le(x, ωo)` of the emission found at `x` by a direction drawn
-    /// at `prev`, passed to `add` where neither is 0. After a next event without MIS the weight is known
-    /// first (0 on a samplable emitter: the next event counted it), and `Le` is not
-    /// evaluated where it is 0; otherwise `Le` comes first, and the MIS weight only where
-    /// something is emitted.
+    /// The weight `w` and `Le(x, ωo)` of the emission found at `x` (with its primitive's
+    /// [`VertexInfo`]) by a direction drawn at `prev`, passed to `add` where neither is 0.
+    /// After a next event without MIS the weight is known first (0 on a samplable
+    /// emitter: the next event counted it), and `Le` is not evaluated where it is 0;
+    /// otherwise `Le` comes first, and the MIS weight only where something is emitted.
     #[inline]
     fn add_emission(
         &self,
         rules: &impl Rules,
         scene: &Scene,
         prev: &Option<Previous>,
-        x: &SurfacePoint,
-        info: &VertexInfo,
+        (x, info): (&SurfacePoint, &VertexInfo),
         wo: DVec3,
         add: impl FnOnce(f64, f64),
     ) {
@@ -256,7 +255,7 @@ impl PathTracer {
             let x = hit.surface;
             let info = scene.vertex_info(x.primitive);
             let wo = -ray.direction;
-            self.add_emission(rules, scene, &prev, &x, info, wo, |w, le| {
+            self.add_emission(rules, scene, &prev, (&x, info), wo, |w, le| {
                 out.add_bounce(j, depth, beta * w * le)
             });
             if limit.is_some_and(|k| depth >= k) {
@@ -293,13 +292,7 @@ impl PathTracer {
                 }
             }
             let u = DVec2::new(rng.random(), rng.random());
-            let Some(s) = rules.scatter(
-                directions,
-                bsdf,
-                wo_local,
-                u,
-                Transport::Radiance,
-            ) else {
+            let Some(s) = rules.scatter(directions, bsdf, wo_local, u, Transport::Radiance) else {
                 break;
             };
             beta *= s.value / rules.divisor_pdf(s.pdf);

@@ -371,6 +371,18 @@ mod tests {
         };
         for w in [-DVec3::Z, DVec3::Z, DVec3::X, DVec3::new(0.0, 0.6, -0.8)] {
             assert_eq!(scene.le(&x, w), general.le(&x, w));
+            assert_eq!(
+                scene.le_at(scene.vertex_info(x.primitive), &x, w),
+                scene.le(&x, w)
+            );
+        }
+        // Each primitive's cached vertex facts agree with what they are read from.
+        for (k, p) in scene.primitives().iter().enumerate() {
+            let info = scene.vertex_info(PrimitiveId(k));
+            assert_eq!(info.radiance, scene.radiance(PrimitiveId(k)));
+            assert_eq!(info.selectable, scene.emitter_pmf(PrimitiveId(k)) != 0.0);
+            assert_eq!(info.black, p.bsdf.is_black());
+            assert_eq!(info.delta, p.bsdf.is_delta());
         }
         let mut b = SceneBuilder::new();
         b.add(Primitive::new(disk(0.0), Black).emitting(DiffuseEmission::new(1.0).unwrap()));
