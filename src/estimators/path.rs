@@ -13,7 +13,7 @@ use super::splats::Splats;
 use super::walk::{NextEvent, Walk};
 use super::Diagnostic;
 use crate::scene::bsdf::Transport;
-use crate::scene::{Scene, SurfacePoint};
+use crate::scene::{Scene, SurfacePoint, VertexInfo};
 use crate::sensors::{Sensor, SensorRay};
 use crate::Generator;
 use glam::{DVec2, DVec3};
@@ -124,33 +124,33 @@ impl PathTracer {
         total
     }
 
-    /// The weight `w` and `Le(x, ωo)` of the emission found at `x` by a direction drawn
-    /// at `prev`, passed to `add` where neither is 0. After a next event without MIS the weight is known
-    /// first (0 on a samplable emitter: the next event counted it), and `Le` is not
-    /// evaluated where it is 0; otherwise `Le` comes first, and the MIS weight only where
-    /// something is emitted.
+    /// The weight `w` and `Le(x, ωo)` of the emission found at `x` (with its primitive's
+    /// [`VertexInfo`]) by a direction drawn at `prev`, passed to `add` where neither is 0.
+    /// After a next event without MIS the weight is known first (0 on a samplable
+    /// emitter: the next event counted it), and `Le` is not evaluated where it is 0;
+    /// otherwise `Le` comes first, and the MIS weight only where something is emitted.
     #[inline]
     fn add_emission(
         &self,
         rules: &impl Rules,
         scene: &Scene,
         prev: &Option<Previous>,
-        x: &SurfacePoint,
+        (x, info): (&SurfacePoint, &VertexInfo),
         wo: DVec3,
         add: impl FnOnce(f64, f64),
     ) {
         let after_next_event = prev.is_some_and(|p| p.next_event);
         if after_next_event && matches!(self.walk.next_event, NextEvent::Always) {
-            let w = rules.found_after_next_event(scene.emitter_pmf(x.primitive) != 0.0);
+            let w = rules.found_after_next_event(info.selectable);
             if w != 0.0 {
-                let le = scene.le(x, wo);
+                let le = scene.le_at(info, x, wo);
                 if le != 0.0 {
                     add(w, le);
                 }
             }
             return;
         }
-        let le = scene.le(x, wo);
+        let le = scene.le_at(info, x, wo);
         if le != 0.0 {
             let w = self.emission_weight(rules, scene, prev, x);
             if w != 0.0 {
@@ -246,26 +246,30 @@ impl PathTracer {
             });
         }
         let limit = walk.depth_limit(rules);
+        // Read once a path: the direction sampler and the roulette.
+        let directions = walk.directions.as_ref();
+        let roulette = walk.roulette_plan();
         let mut ray = sr.ray;
         let mut depth = 0;
         while let Some(hit) = scene.intersect(&ray, f64::INFINITY) {
             let x = hit.surface;
+            let info = scene.vertex_info(x.primitive);
             let wo = -ray.direction;
-            self.add_emission(rules, scene, &prev, &x, wo, |w, le| {
+            self.add_emission(rules, scene, &prev, (&x, info), wo, |w, le| {
                 out.add_bounce(j, depth, beta * w * le)
             });
             if limit.is_some_and(|k| depth >= k) {
                 break;
             }
-            let bsdf = scene.bsdf(&x);
-            if walk.skips.dead_bounces && bsdf.is_black() {
+            if walk.skips.dead_bounces && info.black {
                 break;
             }
+            let bsdf = scene.bsdf(&x);
             let frame = scene.frame(&x);
             let wo_local = frame.to_local(wo);
             // A delta BSDF has no value at a light sample's direction: no next event there,
             // and what the drawn direction finds is BSDF sampling's alone.
-            let next_event_here = next_event && !bsdf.is_delta();
+            let next_event_here = next_event && !info.delta;
             if next_event_here {
                 let d = self.direct(
                     rules,
@@ -275,7 +279,7 @@ impl PathTracer {
                         let wi = frame.to_local(wi);
                         let f = bsdf.eval(wi, wo_local);
                         let pdf = if mis && f != 0.0 {
-                            walk.directions.pdf(bsdf, wo_local, wi, Transport::Radiance)
+                            directions.pdf(bsdf, wo_local, wi, Transport::Radiance)
                         } else {
                             0.0
                         };
@@ -288,13 +292,7 @@ impl PathTracer {
                 }
             }
             let u = DVec2::new(rng.random(), rng.random());
-            let Some(s) = rules.scatter(
-                walk.directions.as_ref(),
-                bsdf,
-                wo_local,
-                u,
-                Transport::Radiance,
-            ) else {
+            let Some(s) = rules.scatter(directions, bsdf, wo_local, u, Transport::Radiance) else {
                 break;
             };
             beta *= s.value / rules.divisor_pdf(s.pdf);
@@ -305,16 +303,19 @@ impl PathTracer {
                 out.add_bounce(j, depth, f64::NAN);
                 break;
             }
-            match walk.roulette(rules, beta / beta0, depth, rng.random()) {
+            match roulette.play(rules, beta / beta0, depth, rng.random()) {
                 Some(factor) => beta *= factor,
                 None => break,
             }
             let wi = frame.to_world(s.direction);
-            prev = Some(Previous {
-                point: x.point,
-                pdf: s.pdf * s.direction.z.abs(),
-                next_event: next_event_here,
-            });
+            // Without next events `prev` is read as `None` would be: it stays `None`.
+            if next_event {
+                prev = Some(Previous {
+                    point: x.point,
+                    pdf: s.pdf * s.direction.z.abs(),
+                    next_event: next_event_here,
+                });
+            }
             ray = x.spawn_unit(wi);
         }
     }
