@@ -139,14 +139,12 @@ impl SceneBuilder {
             }
             _ => None,
         };
-        let radiance: Vec<Radiance> = self.primitives.iter().map(Radiance::of).collect();
         let vertex_info = self
             .primitives
             .iter()
-            .zip(&radiance)
             .zip(&pmf)
-            .map(|((p, &radiance), &pmf)| VertexInfo {
-                radiance,
+            .map(|(p, &pmf)| VertexInfo {
+                radiance: Radiance::of(p),
                 selectable: pmf != 0.0,
                 black: p.bsdf.is_black(),
                 delta: p.bsdf.is_delta(),
@@ -163,7 +161,6 @@ impl SceneBuilder {
             pmf,
             last_emitter,
             single_emitter,
-            radiance,
             vertex_info,
             pdf_area,
             delta_power,

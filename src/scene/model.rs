@@ -92,10 +92,8 @@ pub struct Scene {
     /// and every other `= 0` (and `Σ Φ > 0`): the choice of [`Scene::select_emitter`] for
     /// every `u ≥ 0` without the search.
     pub(crate) single_emitter: Option<(PrimitiveId, f64)>,
-    /// Each primitive's [`Radiance`], for [`Scene::le`].
-    pub(crate) radiance: Vec<Radiance>,
-    /// Each primitive's [`VertexInfo`] (its `radiance` and `selectable` agree with
-    /// `radiance` and `pmf`).
+    /// Each primitive's [`VertexInfo`] (its `radiance` for [`Scene::le`]; its
+    /// `selectable` agrees with `pmf`).
     pub(crate) vertex_info: Vec<VertexInfo>,
     /// Each primitive's [`Shape::pdf_area`], read once (light sampling by area needs it
     /// per sample).
@@ -259,17 +257,7 @@ impl Scene {
     /// Emitted radiance `Le(x, ω)`.
     #[inline]
     pub fn le(&self, x: &SurfacePoint, direction: DVec3) -> f64 {
-        match self.radiance[x.primitive.0] {
-            Radiance::Front(le) => {
-                if x.normal.dot(direction) > 0.0 {
-                    le
-                } else {
-                    0.0
-                }
-            }
-            Radiance::Black => 0.0,
-            Radiance::Other => self.le_by_emission(x, direction),
-        }
+        self.le_at(self.vertex_info(x.primitive), x, direction)
     }
 
     /// [`Scene::le`] through the primitive's [`Emission`] (out of line: uniform diffuse
@@ -308,7 +296,7 @@ impl Scene {
     /// How [`Scene::le`] evaluates primitive `id`'s emission.
     #[inline]
     pub(crate) fn radiance(&self, id: PrimitiveId) -> Radiance {
-        self.radiance[id.0]
+        self.vertex_info[id.0].radiance
     }
 
     #[inline]
@@ -358,7 +346,9 @@ mod tests {
         assert_eq!(scene.single_emitter, Some((PrimitiveId(1), 1.0)));
         let mut general = scene.clone();
         general.single_emitter = None;
-        general.radiance.fill(super::Radiance::Other);
+        for info in &mut general.vertex_info {
+            info.radiance = super::Radiance::Other;
+        }
         for i in 0..=1000 {
             let u = i as f64 / 1000.0 * (1.0 - f64::EPSILON);
             assert_eq!(scene.select_emitter(u), general.select_emitter(u));
@@ -379,7 +369,7 @@ mod tests {
         // Each primitive's cached vertex facts agree with what they are read from.
         for (k, p) in scene.primitives().iter().enumerate() {
             let info = scene.vertex_info(PrimitiveId(k));
-            assert_eq!(info.radiance, scene.radiance(PrimitiveId(k)));
+            assert_eq!(info.radiance, super::Radiance::of(p));
             assert_eq!(info.selectable, scene.emitter_pmf(PrimitiveId(k)) != 0.0);
             assert_eq!(info.black, p.bsdf.is_black());
             assert_eq!(info.delta, p.bsdf.is_delta());
