@@ -6,7 +6,7 @@
 //! them (see [`crate::scene::Scene::delta_lights`]).
 
 use crate::scene::shape::{Shape, ShapePoint};
-use crate::scene::{Radiance, Scene, SurfacePoint};
+use crate::scene::{Scene, SurfacePoint};
 use crate::space::measure::area_to_solid_angle;
 use crate::space::sample::Warp;
 use crate::space::Ray;
@@ -175,19 +175,11 @@ pub fn sample_area_light(
             pdf
         }
     };
-    // `Le(y, −ω)`: uniform diffuse emission is `Le` where `n·(−ω) > 0`, that is
-    // `n·ω < 0` (the same dot product negated exactly).
-    let le = match scene.radiance(id) {
-        Radiance::Front(le) => {
-            if cos_y < 0.0 {
-                le
-            } else {
-                0.0
-            }
-        }
-        Radiance::Black => 0.0,
+    // `Le(y, −ω)`, with `n·(−ω) = −cos θ_y` exactly (each product negated).
+    let le = match scene.radiance(id).at_cos(-cos_y) {
+        Some(le) => le,
         // A copy, so that `point` itself need not live in memory for its address.
-        Radiance::Other => scene.le(&{ point }, -direction),
+        None => scene.le(&{ point }, -direction),
     };
     Some(LightSample {
         point,

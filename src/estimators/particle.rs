@@ -16,9 +16,9 @@ use super::rules::{Exact, Rules};
 use super::splats::Splats;
 use super::walk::{NextEvent, Walk};
 use super::Diagnostic;
-use crate::scene::bsdf::{Bsdf, Transport};
+use crate::scene::bsdf::Transport;
 use crate::scene::emitter::DeltaKind;
-use crate::scene::{PrimitiveId, Scene, SurfacePoint};
+use crate::scene::{Scene, SurfacePoint};
 use crate::sensors::{Connection, Sensor};
 use crate::space::Ray;
 use crate::Generator;
@@ -72,10 +72,9 @@ impl ParticleTracer {
     }
 
     /// The MIS weight of a connection of density `p_connect` against drawing its
-    /// direction with density `p_direction` (both in solid angle).
+    /// direction with density `p_direction` (both in solid angle); `p_direction` is asked
+    /// only when the weight needs it (MIS against a connection of finite density).
     #[inline]
-    /// `p_direction` is asked only when the weight needs it (MIS against a connection
-    /// of finite density).
     fn connection_weight(
         &self,
         rules: &impl Rules,
@@ -283,7 +282,6 @@ impl ParticleTracer {
         let mut p_direction = p.direction_pdf;
         let limit = walk.depth_limit(rules);
         let mut depth = 0;
-        let mut material: Option<(PrimitiveId, &dyn Bsdf, bool, bool)> = None;
         let directions = walk.directions.as_ref();
         while let Some(hit) = scene.intersect(&ray, f64::INFINITY) {
             let x = hit.surface;
@@ -301,28 +299,20 @@ impl ParticleTracer {
             if limit.is_some_and(|k| depth >= k) {
                 break;
             }
-            // The BSDF, whether the vertex ends the walk (a black BSDF) and whether it
-            // connects (not a delta BSDF): looked up once per run of vertices on the same
-            // primitive.
-            let (bsdf, dead, connects_here) = match material {
-                Some((id, bsdf, dead, here)) if id == x.primitive => (bsdf, dead, here),
-                _ => {
-                    let bsdf = scene.bsdf(&x);
-                    let dead = walk.skips.dead_bounces && bsdf.is_black();
-                    let here = connects && !bsdf.is_delta();
-                    material = Some((x.primitive, bsdf, dead, here));
-                    (bsdf, dead, here)
-                }
-            };
-            if dead {
+            // Whether the BSDF is black or a delta, read from the scene's per-primitive
+            // facts (no call).
+            let info = scene.vertex_info(x.primitive);
+            if walk.skips.dead_bounces && info.black {
                 break;
             }
+            let bsdf = scene.bsdf(&x);
             let frame = scene.frame(&x);
             let wc = frame.to_local(w_came);
             // f_s*(ω_n → ω_c) = f_s(ω_c → ω_n).
             let adjoint = |wn: DVec3| rules.adjoint_bsdf(bsdf, wn, wc);
             // No connection from a delta vertex (f_s* has no value at the sensor's
             // direction); a landing after one is BSDF sampling's alone.
+            let connects_here = connects && !info.delta;
             if connects_here {
                 let u = DVec2::new(r.random(), r.random());
                 let connection = sensor.sample_connection(x.point, u);

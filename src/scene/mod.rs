@@ -28,6 +28,6 @@ mod visibility_tests;
 pub use builder::SceneBuilder;
 pub use error::{SceneError, SceneResult};
 pub use features::SceneFeatures;
+pub(crate) use model::VertexInfo;
 pub use model::{Primitive, Scene};
-pub(crate) use model::{Radiance, VertexInfo};
 pub use surface::{Hit, PrimitiveId, SurfacePoint};

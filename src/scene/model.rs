@@ -51,6 +51,17 @@ pub(crate) enum Radiance {
 }
 
 impl Radiance {
+    /// `Le` leaving along a direction at `n·ω = cos` to the normal, where it is known
+    /// without the emission (`None`: [`Radiance::Other`], ask the [`Emission`]).
+    #[inline]
+    pub(crate) fn at_cos(self, cos: f64) -> Option<f64> {
+        match self {
+            Radiance::Front(le) => Some(if cos > 0.0 { le } else { 0.0 }),
+            Radiance::Black => Some(0.0),
+            Radiance::Other => None,
+        }
+    }
+
     pub(crate) fn of(p: &Primitive) -> Self {
         match &p.emission {
             None => Radiance::Black,
@@ -274,16 +285,9 @@ impl Scene {
     /// [`Scene::le`] with the primitive's [`VertexInfo`] already read.
     #[inline]
     pub(crate) fn le_at(&self, info: &VertexInfo, x: &SurfacePoint, direction: DVec3) -> f64 {
-        match info.radiance {
-            Radiance::Front(le) => {
-                if x.normal.dot(direction) > 0.0 {
-                    le
-                } else {
-                    0.0
-                }
-            }
-            Radiance::Black => 0.0,
-            Radiance::Other => self.le_by_emission(x, direction),
+        match info.radiance.at_cos(x.normal.dot(direction)) {
+            Some(le) => le,
+            None => self.le_by_emission(x, direction),
         }
     }
 
