@@ -15,9 +15,14 @@
 //! is 18–27× and 26–38× as efficient (`1/(σ² t)`) as `q = min(1, β)` from bounce 3, for
 //! 1.7× and 2.9× the CPU time a path (the survivors keep weight `t`, not 1: far smaller
 //! and less skewed values for a few more bounces); under a disk light over a plane (paths
-//! rarely get below `t`) it is the same. Light tracing with connections, whose variance
-//! is mostly the connections', gains less: `particle_connect` to a 1×1 camera in the
-//! furnace sphere is 0.7× as efficient at ρ = 0.5 and 1.3× at ρ = 0.9.
+//! rarely get below `t`) it is the same. Light tracing with connections keeps the same
+//! default, since the best threshold there depends on the sensor (`roulette_scan.py …
+//! particle`, 300k samples, 3 reps, connect and both MIS heuristics alike): through a
+//! 1×1 camera of fov 90 in the furnace sphere, which a sixth of the connections reach,
+//! `t = 0.3` is 1.3× (ρ = 0.5) and 1.0–1.2× (ρ = 0.9) as efficient as `t = 0.1`, but to an
+//! irradiance meter on the whole sphere, which every connection reaches, it is 0.15×;
+//! `q = min(1, β)` from bounce 3 is 0.05× and 0.03× there. Under the disk light all
+//! three are alike.
 
 use super::estimate::Diagnostic;
 use crate::scene::Scene;
