@@ -16,8 +16,9 @@ use rand::{Rng, SeedableRng, TryRng};
 use rand_pcg::{Pcg64, Pcg64Mcg};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
-use sobol_burley::parts;
+use sobol_burley::parts::{self, Int4};
 use std::convert::Infallible;
+use std::sync::OnceLock;
 
 /// Where a job's uniforms come from.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize, JsonSchema)]
@@ -95,9 +96,9 @@ struct Sobol {
     paths: u64,
     /// The pseudo-random stream past [`DIMENSIONS`], made when first needed.
     pad: Option<Pcg64Mcg>,
-    /// Coordinates of dimensions `4⌊dim/4⌋ …` (computed four at a time, by SIMD where
-    /// there is some: one pass over the index bits for four dimensions).
-    cache: [u32; 4],
+    /// Draws of dimensions `4⌊dim/4⌋ …` ([`Sobol::draw`]; computed four at a time, by
+    /// SIMD where there is some).
+    cache: [u64; 4],
 }
 
 impl Sobol {
@@ -115,25 +116,32 @@ impl Sobol {
         }
     }
 
-    /// The next dimension's coordinate, all 32 bits, or `None` past [`DIMENSIONS`].
+    /// The next dimension's draw, or `None` past [`DIMENSIONS`]: its coordinate in the
+    /// top 32 bits, a hash of it in the low 32 (so an `f64` uniform keeps 53 bits of
+    /// resolution; the top bits alone set which of the 2³² strata it lies in, so it stays
+    /// uniform). [`Sobol::next_u32`] takes the coordinate alone.
     #[inline]
-    fn coordinate(&mut self) -> Option<u32> {
+    fn draw(&mut self) -> Option<u64> {
         let d = self.dim;
         if d >= DIMENSIONS {
             return None;
         }
         self.dim += 1;
         if d.is_multiple_of(4) {
-            let sobol = parts::sobol_int4_rev(self.shuffled, d / 4);
+            let sobol = sobol_int4_rev(self.shuffled, d / 4);
             // One nested (Owen) scrambling per dimension, keyed by the high half of
             // `key` (distinct dimensions give distinct keys: the multiplier is odd).
             let high = (self.key >> 32) as u32;
             let keys: [u32; 4] =
                 std::array::from_fn(|k| high ^ (d + k as u32).wrapping_mul(0x9c8f_2d3b));
             let scramble = parts::hash_int4(keys.into());
-            self.cache = parts::owen_scramble_int4_rev(sobol, scramble)
-                .reverse_bits()
-                .into();
+            let c = parts::owen_scramble_int4_rev(sobol, scramble).reverse_bits();
+            // The low halves, `hash(c ^ key ^ (d + 1))` for dimension `d`.
+            let low = self.key as u32;
+            let salts: [u32; 4] = std::array::from_fn(|k| low ^ (d + 1 + k as u32));
+            let lows: [u32; 4] = parts::hash_int4(c ^ salts.into()).into();
+            let c: [u32; 4] = c.into();
+            self.cache = std::array::from_fn(|k| (u64::from(c[k]) << 32) | u64::from(lows[k]));
         }
         Some(self.cache[(d % 4) as usize])
     }
@@ -145,22 +153,16 @@ impl Sobol {
 
     #[inline]
     fn next_u32(&mut self) -> u32 {
-        match self.coordinate() {
-            Some(c) => c,
+        match self.draw() {
+            Some(c) => (c >> 32) as u32,
             None => self.pad().next_u32(),
         }
     }
 
-    /// The coordinate in the top 32 bits, a hash of it in the low 32 (so an `f64`
-    /// uniform keeps 53 bits of resolution; the top bits alone set which of the 2³²
-    /// strata it lies in, so it stays uniform).
     #[inline]
     fn next_u64(&mut self) -> u64 {
-        match self.coordinate() {
-            Some(c) => {
-                let low = parts::hash(c ^ (self.key as u32) ^ self.dim);
-                (u64::from(c) << 32) | u64::from(low)
-            }
+        match self.draw() {
+            Some(c) => c,
             None => self.pad().next_u64(),
         }
     }
@@ -180,6 +182,29 @@ impl Sobol {
         *self = Sobol::at(self.seed, self.index, key);
     }
 }
+
+/// `parts::sobol_int4_rev(index_rev, set)` by two table reads. The unscrambled Sobol point
+/// is linear over GF(2) in the index bits (the XOR of one direction vector per set bit;
+/// Joe & Kuo 2008), and sobol_burley reads the index's top 16 bits only, so it is the XOR
+/// of the points of its two top bytes, each tabulated once from the crate's own function.
+#[inline]
+fn sobol_int4_rev(index_rev: u32, set: u32) -> Int4 {
+    let table = SOBOL_BYTES.get_or_init(|| {
+        (0..DIMENSIONS / 4)
+            .flat_map(|set| {
+                (0..2u32).flat_map(move |byte| {
+                    (0..256u32).map(move |b| parts::sobol_int4_rev(b << (24 - 8 * byte), set))
+                })
+            })
+            .collect()
+    });
+    let at = (set * 512) as usize;
+    table[at + (index_rev >> 24) as usize] ^ table[at + 256 + ((index_rev >> 16) & 0xff) as usize]
+}
+
+/// [`sobol_int4_rev`]'s table: for each set of four dimensions, the points of the index's
+/// top byte `b` (as `b·2²⁴`), then of its second byte (as `b·2¹⁶`).
+static SOBOL_BYTES: OnceLock<Vec<Int4>> = OnceLock::new();
 
 /// Burley's index shuffle: the point index within its block, bit-reversed, under a
 /// nested scrambling keyed by the low half of `key` (it permutes the points of each
