@@ -127,3 +127,17 @@ fn four_dimensions_at_once_are_each_dimension() {
         assert_eq!(p.next_u32(), one, "dimension {d}");
     }
 }
+
+/// The tabulated Sobol point is sobol_burley's, for every index of a block (its top 16
+/// bits) and every set of four dimensions a path draws.
+#[test]
+fn tabulated_points_are_the_crates() {
+    for set in 0..DIMENSIONS / 4 {
+        for top in 0..1u32 << 16 {
+            let index_rev = (top << 16) | (top.wrapping_mul(0x9e37) & 0xffff);
+            let ours: [u32; 4] = super::sobol_int4_rev(index_rev, set).into();
+            let theirs: [u32; 4] = parts::sobol_int4_rev(index_rev, set).into();
+            assert_eq!(ours, theirs, "set {set}, index {index_rev:#x}");
+        }
+    }
+}
