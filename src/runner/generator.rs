@@ -128,22 +128,29 @@ impl Sobol {
         }
         self.dim += 1;
         if d.is_multiple_of(4) {
-            let sobol = sobol_int4_rev(self.shuffled, d / 4);
-            // One nested (Owen) scrambling per dimension, keyed by the high half of
-            // `key` (distinct dimensions give distinct keys: the multiplier is odd).
-            let high = (self.key >> 32) as u32;
-            let keys: [u32; 4] =
-                std::array::from_fn(|k| high ^ (d + k as u32).wrapping_mul(0x9c8f_2d3b));
-            let scramble = parts::hash_int4(keys.into());
-            let c = parts::owen_scramble_int4_rev(sobol, scramble).reverse_bits();
-            // The low halves, `hash(c ^ key ^ (d + 1))` for dimension `d`.
-            let low = self.key as u32;
-            let salts: [u32; 4] = std::array::from_fn(|k| low ^ (d + 1 + k as u32));
-            let lows: [u32; 4] = parts::hash_int4(c ^ salts.into()).into();
-            let c: [u32; 4] = c.into();
-            self.cache = std::array::from_fn(|k| (u64::from(c[k]) << 32) | u64::from(lows[k]));
+            self.fill(d);
         }
         Some(self.cache[(d % 4) as usize])
+    }
+
+    /// Computes the draws of dimensions `d … d + 3` into the cache. Kept out of line, so
+    /// that the generator's draw, pseudo-random or not, stays small enough to inline.
+    #[inline(never)]
+    fn fill(&mut self, d: u32) {
+        let sobol = sobol_int4_rev(self.shuffled, d / 4);
+        // One nested (Owen) scrambling per dimension, keyed by the high half of
+        // `key` (distinct dimensions give distinct keys: the multiplier is odd).
+        let high = (self.key >> 32) as u32;
+        let keys: [u32; 4] =
+            std::array::from_fn(|k| high ^ (d + k as u32).wrapping_mul(0x9c8f_2d3b));
+        let scramble = parts::hash_int4(keys.into());
+        let c = parts::owen_scramble_int4_rev(sobol, scramble).reverse_bits();
+        // The low halves, `hash(c ^ key ^ (d + 1))` for dimension `d`.
+        let low = self.key as u32;
+        let salts: [u32; 4] = std::array::from_fn(|k| low ^ (d + 1 + k as u32));
+        let lows: [u32; 4] = parts::hash_int4(c ^ salts.into()).into();
+        let c: [u32; 4] = c.into();
+        self.cache = std::array::from_fn(|k| (u64::from(c[k]) << 32) | u64::from(lows[k]));
     }
 
     fn pad(&mut self) -> &mut Pcg64Mcg {
