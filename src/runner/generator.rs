@@ -88,8 +88,9 @@ struct Sobol {
     /// paths' keys derive); a path's, its own.
     key: u64,
     /// The point index within the block, bit-reversed and shuffled (Burley's
-    /// index scrambling, keyed by the low half of `key`).
-    shuffled: u32,
+    /// index scrambling, keyed by the low half of `key`), computed at the first draw
+    /// (a batch's stream moves from sample to sample, but only its paths draw).
+    shuffled: Option<u32>,
     /// The next dimension to draw.
     dim: u32,
     /// Paths taken in the current sample.
@@ -108,7 +109,7 @@ impl Sobol {
             index,
             fresh: false,
             key,
-            shuffled: shuffle(key, index),
+            shuffled: None,
             dim: 0,
             paths: 0,
             pad: None,
@@ -137,7 +138,9 @@ impl Sobol {
     /// that the generator's draw, pseudo-random or not, stays small enough to inline.
     #[inline(never)]
     fn fill(&mut self, d: u32) {
-        let sobol = sobol_int4_rev(self.shuffled, d / 4);
+        let (key, index) = (self.key, self.index);
+        let shuffled = *self.shuffled.get_or_insert_with(|| shuffle(key, index));
+        let sobol = sobol_int4_rev(shuffled, d / 4);
         // One nested (Owen) scrambling per dimension, keyed by the high half of
         // `key` (distinct dimensions give distinct keys: the multiplier is odd).
         let high = (self.key >> 32) as u32;

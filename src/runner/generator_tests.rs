@@ -117,7 +117,7 @@ fn four_dimensions_at_once_are_each_dimension() {
     let Stream::Sobol(s) = &p.stream else {
         unreachable!()
     };
-    let (shuffled, high) = (s.shuffled, (s.key >> 32) as u32);
+    let (shuffled, high) = (super::shuffle(s.key, s.index), (s.key >> 32) as u32);
     for d in 0..DIMENSIONS {
         let one = parts::owen_scramble_rev(
             parts::sobol_rev(shuffled, d),
