@@ -243,15 +243,32 @@ impl Scene {
     }
 
     /// Whether nothing blocks the segment from `x` along unit `direction` up to `distance`
-    /// (`∞`: the whole ray).
+    /// (`∞`: the whole ray). In a scene of one closed convex primitive, a segment to a
+    /// point it [`Shape::encloses`] is a piece of a chord: unblocked without a ray.
+    /// Otherwise an any-hit query along the ray spawned along `direction` as it is.
     pub fn unoccluded(&self, from: &SurfacePoint, direction: DVec3, distance: f64) -> bool {
-        let ray = from.spawn(direction);
-        let t_max = if distance.is_finite() {
+        let finite = distance.is_finite();
+        if let [p] = self.primitives.as_slice() {
+            if finite && p.shape.encloses(from.point + direction * distance) {
+                return true;
+            }
+        }
+        let ray = from.spawn_unit(direction);
+        let t_max = if finite {
             distance - (ray.origin - from.point).dot(ray.direction)
         } else {
             f64::INFINITY
         };
-        self.intersect(&ray, t_max).is_none()
+        !self.occluded(&ray, t_max)
+    }
+
+    /// Whether some primitive has a hit with `t ∈ (0, t_max)` (any hit: the first found
+    /// ends the search, no hit point is kept).
+    #[inline]
+    fn occluded(&self, ray: &Ray, t_max: f64) -> bool {
+        self.primitives
+            .iter()
+            .any(|p| p.shape.intersect(ray, t_max).is_some())
     }
 
     /// The point of primitive `id` nearest `p`, as a [`SurfacePoint`].

@@ -98,6 +98,12 @@ pub trait Shape: Send + Sync + Debug {
     fn plane(&self) -> Option<Plane> {
         None
     }
+    /// Whether `p` lies strictly inside this closed convex shape, so that no segment from
+    /// a point of the shape to `p` meets the shape again (a chord meets a convex surface
+    /// at its two ends only); `false` where that is not known (the default).
+    fn encloses(&self, _p: DVec3) -> bool {
+        false
+    }
     /// Short name for reports.
     fn name(&self) -> &'static str;
 }

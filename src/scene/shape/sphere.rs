@@ -44,6 +44,9 @@ pub struct Sphere {
     near_sq: f64,
     /// `cos θ_max ≤ −1`: the whole sphere, every point in the cap.
     whole: bool,
+    /// `(R (1 − 10⁻⁹))²` for the whole sphere (−1 for a cap): within it a point is
+    /// [`Shape::encloses`]d, with a margin far above the rounding of a chord's ends.
+    inner_sq: f64,
 }
 
 impl Sphere {
@@ -80,6 +83,12 @@ impl Sphere {
             radius_sq: radius * radius,
             near_sq: 0.5625 * radius * radius,
             whole: cos_theta_max <= -1.0,
+            inner_sq: if cos_theta_max <= -1.0 {
+                let r = radius * (1.0 - 1e-9);
+                r * r
+            } else {
+                -1.0
+            },
         })
     }
 
@@ -197,6 +206,12 @@ impl Shape for Sphere {
         self.point_at(w)
     }
 
+    /// `|p − c|² < (R (1 − 10⁻⁹))²` on the whole sphere (a cap is not closed).
+    #[inline]
+    fn encloses(&self, p: DVec3) -> bool {
+        (p - self.center).length_squared() < self.inner_sq
+    }
+
     /// The cone of the sphere itself (exact: every direction in it hits the sphere).
     fn bounding_cone(&self, from: DVec3) -> Option<SphereSolidAngle> {
         SphereSolidAngle::new(from, self.center, self.radius)
@@ -246,6 +261,18 @@ mod tests {
             .unwrap();
         assert!((h.t - 4.0).abs() < 1e-14);
         assert!((cap.area() - 2.0 * PI).abs() < 1e-14);
+    }
+
+    /// A whole sphere encloses points strictly inside it (with its margin), a cap none.
+    #[test]
+    fn whole_sphere_encloses_its_interior() {
+        let s = Sphere::new(DVec3::new(1.0, 0.0, 0.0), 2.0, Orientation::Inward).unwrap();
+        assert!(s.encloses(DVec3::new(1.0, 0.0, 0.0)));
+        assert!(s.encloses(DVec3::new(2.9, 0.0, 0.0)));
+        assert!(!s.encloses(DVec3::new(3.0, 0.0, 0.0)));
+        assert!(!s.encloses(DVec3::new(1.0, 5.0, 0.0)));
+        let cap = Sphere::cap(DVec3::ZERO, 1.0, DVec3::Z, 0.0, Orientation::Inward).unwrap();
+        assert!(!cap.encloses(DVec3::ZERO));
     }
 
     #[test]
