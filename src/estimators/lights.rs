@@ -112,12 +112,19 @@ fn positive_finite(p: f64) -> bool {
 }
 
 fn by_area_pdf(shape: &dyn Shape, from: DVec3, point: DVec3, normal: DVec3) -> f64 {
+    by_area_pdf_of(shape.pdf_area(), from, point, normal)
+}
+
+/// `p_σ = p_A d² / |cos θ_y|` (`area_to_solid_angle`) for a point of area density
+/// `pdf_area` (0 at `from` itself).
+#[inline(always)]
+fn by_area_pdf_of(pdf_area: f64, from: DVec3, point: DVec3, normal: DVec3) -> f64 {
     let d = point - from;
     let d2 = d.length_squared();
     if d2 == 0.0 {
         return 0.0;
     }
-    area_to_solid_angle(shape.pdf_area(), d2, normal.dot(d) / d2.sqrt())
+    area_to_solid_angle(pdf_area, d2, normal.dot(d) / d2.sqrt())
 }
 
 /// A point on an area emitter drawn from `from`.
@@ -191,7 +198,9 @@ pub fn sample_area_light(
 }
 
 /// The density in solid angle at `from` with which [`sample_area_light`] draws the
-/// emitter point `at` (0 when `at` is not on a samplable emitter).
+/// emitter point `at` (0 when `at` is not on a samplable emitter). By area it reads the
+/// scene's cached `1/|A|` ([`Scene::pdf_area`], the shape's own [`Shape::pdf_area`]) with
+/// no call.
 pub fn area_light_pdf(
     scene: &Scene,
     sampling: EmitterSampling,
@@ -201,6 +210,9 @@ pub fn area_light_pdf(
     let pmf = scene.emitter_pmf(at.primitive);
     if pmf == 0.0 {
         return 0.0;
+    }
+    if sampling == EmitterSampling::ByArea {
+        return pmf * by_area_pdf_of(scene.pdf_area(at.primitive), from, at.point, at.normal);
     }
     let shape = scene.primitive(at.primitive).shape.as_ref();
     pmf * sampling.pdf(shape, from, at.point, at.normal)
