@@ -218,7 +218,8 @@ impl PinholeCamera {
         }
         let length = direction.length();
         let cos = z / length;
-        let j = row as usize * self.width + col as usize;
+        // `0 ≤ row, col < 2²⁰`: through `u32`, the cast needs no `u64` range fix-up.
+        let j = row as u32 as usize * self.width + col as u32 as usize;
         Some((
             j,
             1.0 / (self.pixel_area * cos * cos * cos * cos),
