@@ -282,7 +282,9 @@ impl ParticleTracer {
         let mut p_direction = p.direction_pdf;
         let limit = walk.depth_limit(rules);
         let mut depth = 0;
+        // Read once a path: the direction sampler and the roulette.
         let directions = walk.directions.as_ref();
+        let roulette = walk.roulette_plan();
         while let Some(hit) = scene.intersect(&ray, f64::INFINITY) {
             let x = hit.surface;
             let w_came = -ray.direction;
@@ -347,7 +349,7 @@ impl ParticleTracer {
                 out.add(0, f64::NAN);
                 break;
             }
-            match walk.roulette(rules, beta / beta0, depth, r.random()) {
+            match roulette.play(rules, beta / beta0, depth, r.random()) {
                 Some(factor) => beta *= factor,
                 None => break,
             }
