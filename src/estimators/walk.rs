@@ -71,20 +71,6 @@ impl Walk {
         }
     }
 
-    /// Plays Russian roulette after `depth` bounces for relative throughput `relative`:
-    /// `Some(factor)` to multiply the weight by when the path survives, `None` when it
-    /// ends.
-    #[inline]
-    pub(crate) fn roulette(
-        &self,
-        rules: &impl Rules,
-        relative: f64,
-        depth: usize,
-        u: f64,
-    ) -> Option<f64> {
-        self.roulette_plan().play(rules, relative, depth, u)
-    }
-
     /// The roulette's start depth and rule, read once (a path reads them once, not per
     /// bounce).
     #[inline]
@@ -145,13 +131,14 @@ impl Walk {
 }
 
 /// A walk's Russian roulette as read once: its start depth and survival rule (`None`:
-/// no roulette). [`RoulettePlan::play`] is [`Walk::roulette`].
+/// no roulette).
 #[derive(Clone, Copy)]
 pub(crate) struct RoulettePlan<'a>(Option<(usize, &'a dyn SurvivalRule)>);
 
 impl RoulettePlan<'_> {
-    /// After `depth` bounces at relative throughput `relative`: the survivor's factor
-    /// `1/q` (Arvo & Kirk 1990) with `q` the rule's survival, or `None` when `u ≥ q`.
+    /// Plays Russian roulette after `depth` bounces at relative throughput `relative`:
+    /// the survivor's factor `1/q` (Arvo & Kirk 1990) with `q` the rule's survival, to
+    /// multiply the weight by, or `None` when `u ≥ q` and the path ends.
     #[inline]
     pub(crate) fn play(
         self,
