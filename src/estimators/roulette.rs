@@ -19,10 +19,11 @@
 //! default, since the best threshold there depends on the sensor (`roulette_scan.py …
 //! particle`, 300k samples, 3 reps, connect and both MIS heuristics alike): through a
 //! 1×1 camera of fov 90 in the furnace sphere, which a sixth of the connections reach,
-//! `t = 0.3` is 1.3× (ρ = 0.5) and 1.0–1.2× (ρ = 0.9) as efficient as `t = 0.1`, but to an
-//! irradiance meter on the whole sphere, which every connection reaches, it is 0.15×;
-//! `q = min(1, β)` from bounce 3 is 0.05× and 0.03× there. Under the disk light all
-//! three are alike.
+//! `t = 0.3` is 1.29–1.38× (ρ = 0.5) and 1.02–1.20× (ρ = 0.9) as efficient as `t = 0.1`,
+//! and `q = min(1, β)` from bounce 3 is 1.25–1.48× and 0.66–0.81×; but to an irradiance
+//! meter on the whole sphere, which every connection reaches, `t = 0.3` is 0.14–0.17×
+//! and `q = min(1, β)` from bounce 3 is 0.05× (ρ = 0.5) and 0.03× (ρ = 0.9). Under the
+//! disk light all three are alike.
 
 use super::estimate::Diagnostic;
 use crate::scene::Scene;

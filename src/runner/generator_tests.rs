@@ -141,3 +141,23 @@ fn tabulated_points_are_the_crates() {
         }
     }
 }
+
+/// A 64-bit draw is the coordinate in the top half and `hash(c ^ key ^ (d + 1))` in the
+/// low half for dimension `d` (the rule the four-at-a-time fill keeps, pinned here).
+#[test]
+fn the_low_half_of_a_draw_is_the_hash_of_its_coordinate() {
+    let mut g = Generator::sobol(3, 77);
+    g.next_sample();
+    let p = g.for_path();
+    let (mut wide, mut narrow) = (p.clone(), p);
+    let Stream::Sobol(s) = &wide.stream else {
+        unreachable!()
+    };
+    let key = s.key as u32;
+    for d in 0..DIMENSIONS {
+        let x = wide.next_u64();
+        let c = narrow.next_u32();
+        assert_eq!((x >> 32) as u32, c, "dimension {d}");
+        assert_eq!(x as u32, parts::hash(c ^ key ^ (d + 1)), "dimension {d}");
+    }
+}

@@ -243,9 +243,10 @@ impl Scene {
     }
 
     /// Whether nothing blocks the segment from `x` along unit `direction` up to `distance`
-    /// (`∞`: the whole ray). In a scene of one closed convex primitive, a segment to a
-    /// point it [`Shape::encloses`] is a piece of a chord: unblocked without a ray.
-    /// Otherwise an any-hit query along the ray spawned along `direction` as it is.
+    /// (`∞`: the whole ray). `x` lies on one of the scene's primitives (a path vertex):
+    /// then in a scene of one closed convex primitive, a segment to a point it
+    /// [`Shape::encloses`] is a piece of a chord, unblocked without a ray. Otherwise an
+    /// any-hit query along the spawned ray.
     pub fn unoccluded(&self, from: &SurfacePoint, direction: DVec3, distance: f64) -> bool {
         let finite = distance.is_finite();
         if let [p] = self.primitives.as_slice() {
@@ -253,7 +254,7 @@ impl Scene {
                 return true;
             }
         }
-        let ray = from.spawn_unit(direction);
+        let ray = from.spawn(direction);
         let t_max = if finite {
             distance - (ray.origin - from.point).dot(ray.direction)
         } else {
