@@ -194,8 +194,8 @@ impl Sobol {
 }
 
 /// `parts::sobol_int4_rev(index_rev, set)` by two table reads. The unscrambled Sobol point
-/// is linear over GF(2) in the index bits (the XOR of one direction vector per set bit;
-/// Joe & Kuo 2008), and sobol_burley reads the index's top 16 bits only, so it is the XOR
+/// is linear over GF(2) in the index bits (Sobol' 1967: the XOR of one direction vector
+/// per set bit), and sobol_burley reads the index's top 16 bits only, so it is the XOR
 /// of the points of its two top bytes, each tabulated once from the crate's own function.
 #[inline]
 fn sobol_int4_rev(index_rev: u32, set: u32) -> Int4 {
