@@ -173,9 +173,7 @@ pub fn sample_area_light(
     let pdf = match pdf {
         Some(pdf) => pdf,
         None => {
-            // `p_σ = d²/(|A| |cos θ_y|)` (`area_to_solid_angle`; at `cos θ_y = 0` it is
-            // ∞ or NaN here, and rejected below as its ∞ is).
-            let pdf = scene.pdf_area(id) * d2 / cos_y.abs();
+            let pdf = area_to_solid_angle(scene.pdf_area(id), d2, cos_y);
             if !positive_finite(pdf) {
                 return None;
             }

@@ -279,9 +279,9 @@ impl Sensor for PinholeCamera {
     /// The pinhole itself (a delta in position): importance `We_j cos θ / d²`.
     fn sample_connection(&self, from: DVec3, _u: DVec2) -> Option<Connection> {
         let v = from - self.position;
-        let d2 = v.length_squared();
         // `|v| = √(v·v)` and `cos θ = v·forward/|v|`, as `we` computes them.
         let (j, we, cos, distance) = self.we_cos(v)?;
+        let d2 = v.length_squared();
         Some(Connection {
             point: self.position,
             surface: None,
