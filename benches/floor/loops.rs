@@ -1,7 +1,8 @@
 //! The floors: each estimator as a bare loop written against its scene's geometry, in
 //! f64 with `glam::DVec3`, drawing from the library's [`Generator`] with the same
 //! per-path stream rule (`rng.for_path()`), the same sensor-ray sampling, the same
-//! BSDF sampling (cosine-weighted by the concentric map, Shirley & Chiu 1997, in the
+//! BSDF sampling (cosine-weighted by the concentric map, Shirley & Chiu 1997, with the
+//! library's sines and cosines, `furnace::space::sample::sin_cos_octant`, in the
 //! frame of Duff et al., JCGT 2017), the same light sampling (uniform by area on the
 //! one emitter) and the same roulette (the library's default, `q = min(1, β/t)` from
 //! [`START_DEPTH`], [`THRESHOLD`]): the same
@@ -13,10 +14,11 @@
 //! Where what a traced ray finds carries weight 0 (the disk after next-event estimation
 //! on the plane) the floor still traces it, as the estimator does (kept by `black_box`).
 
+use furnace::space::sample::{sin_cos_octant, sin_cos_turns};
 use furnace::Generator;
 use glam::DVec3;
 use rand::RngExt;
-use std::f64::consts::{FRAC_1_PI, FRAC_PI_4, PI, TAU};
+use std::f64::consts::{FRAC_1_PI, FRAC_PI_4, PI};
 
 /// The library's default roulette: played from this bounce on…
 const START_DEPTH: usize = furnace::estimators::RussianRoulette::DEFAULT_START_DEPTH;
@@ -66,13 +68,14 @@ fn concentric(u0: f64, u1: f64) -> (f64, f64) {
     if ax == 0.0 && ay == 0.0 {
         return (0.0, 0.0);
     }
-    let (r, phi) = if ax.abs() > ay.abs() {
-        (ax, FRAC_PI_4 * (ay / ax))
+    // θ = φ, or θ = π/2 − φ (cos and sin swapped), with |φ| ≤ π/4.
+    if ax.abs() > ay.abs() {
+        let (s, c) = sin_cos_octant(FRAC_PI_4 * (ay / ax));
+        (ax * c, ax * s)
     } else {
-        (ay, 2.0 * FRAC_PI_4 - FRAC_PI_4 * (ax / ay))
-    };
-    let (s, c) = phi.sin_cos();
-    (r * c, r * s)
+        let (s, c) = sin_cos_octant(FRAC_PI_4 * (ax / ay));
+        (ay * s, ay * c)
+    }
 }
 
 /// Cosine-weighted direction about `+z` (Malley's method).
@@ -99,7 +102,7 @@ fn to_world(n: DVec3, v: DVec3) -> DVec3 {
 fn sphere_point(radius: f64, r: &mut Generator) -> (DVec3, DVec3) {
     let omc = 2.0 * u01(r);
     let sin_theta = (omc * (2.0 - omc)).max(0.0).sqrt();
-    let (s, c) = (TAU * u01(r)).sin_cos();
+    let (s, c) = sin_cos_turns(u01(r));
     let w = DVec3::new(sin_theta * c, sin_theta * s, 1.0 - omc);
     (radius * w, -w)
 }

@@ -8,7 +8,7 @@
 use super::{complete_sample, same_side, Bsdf, BsdfSample, Transport};
 use crate::scene::check;
 use crate::scene::error::SceneResult;
-use crate::space::sample::sample_cosine_hemisphere;
+use crate::space::sample::{sample_cosine_hemisphere, sin_cos_turns};
 use glam::{DVec2, DVec3};
 use std::f64::consts::PI;
 
@@ -61,8 +61,8 @@ impl Bsdf for OutgoingLobe {
             Transport::Importance => {
                 let cos = u.x.powf(1.0 / (self.exponent + 2.0));
                 let sin = (1.0 - cos * cos).max(0.0).sqrt();
-                let phi = 2.0 * PI * u.y;
-                DVec3::new(sin * phi.cos(), sin * phi.sin(), cos)
+                let (s, c) = sin_cos_turns(u.y);
+                DVec3::new(sin * c, sin * s, cos)
             }
         };
         w.z = w.z.copysign(given.z);

@@ -1,6 +1,6 @@
 //! Directions in a cone: the uniform spherical cap, and a sphere seen from outside.
 
-use super::{Measure, Sampled, Warp};
+use super::{sin_cos_turns, Measure, Sampled, Warp};
 use crate::space::Frame;
 use glam::{DVec2, DVec3};
 use std::f64::consts::PI;
@@ -14,8 +14,8 @@ pub fn sample_uniform_cone(u: DVec2, one_minus_cos_max: f64) -> DVec3 {
     let cos_theta = 1.0 - one_minus_cos;
     // sin²θ = (1 − cos θ)(1 + cos θ), accurate for small θ.
     let sin_theta = (one_minus_cos * (2.0 - one_minus_cos)).max(0.0).sqrt();
-    let phi = 2.0 * PI * u.y;
-    DVec3::new(sin_theta * phi.cos(), sin_theta * phi.sin(), cos_theta)
+    let (s, c) = sin_cos_turns(u.y);
+    DVec3::new(sin_theta * c, sin_theta * s, cos_theta)
 }
 
 /// Density of [`sample_uniform_cone`] in solid angle: `1/(2π (1 − cos θ_max))`.

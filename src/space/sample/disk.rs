@@ -1,6 +1,6 @@
 //! Uniform points on a disk.
 
-use super::{Measure, Sampled, Warp};
+use super::{sin_cos_octant, Measure, Sampled, Warp};
 use crate::space::Frame;
 use glam::{DVec2, DVec3};
 use std::f64::consts::{FRAC_PI_4, PI};
@@ -13,12 +13,14 @@ pub fn sample_uniform_disk_concentric(u: DVec2) -> DVec2 {
     if a.x == 0.0 && a.y == 0.0 {
         return DVec2::ZERO;
     }
-    let (r, theta) = if a.x.abs() > a.y.abs() {
-        (a.x, FRAC_PI_4 * (a.y / a.x))
+    // θ = φ, or θ = π/2 − φ (cos and sin swapped), with |φ| ≤ π/4.
+    if a.x.abs() > a.y.abs() {
+        let (s, c) = sin_cos_octant(FRAC_PI_4 * (a.y / a.x));
+        a.x * DVec2::new(c, s)
     } else {
-        (a.y, 2.0 * FRAC_PI_4 - FRAC_PI_4 * (a.x / a.y))
-    };
-    r * DVec2::new(theta.cos(), theta.sin())
+        let (s, c) = sin_cos_octant(FRAC_PI_4 * (a.x / a.y));
+        a.y * DVec2::new(s, c)
+    }
 }
 
 /// A disk of `radius` about `center` in the plane with unit `normal`, sampled uniformly

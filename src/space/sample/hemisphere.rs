@@ -1,8 +1,8 @@
 //! Hemisphere directions about the local `+z` axis.
 
-use super::{disk::sample_uniform_disk_concentric, Measure, Sampled, Warp};
+use super::{disk::sample_uniform_disk_concentric, sin_cos_turns, Measure, Sampled, Warp};
 use glam::{DVec2, DVec3};
-use std::f64::consts::{FRAC_1_PI, PI};
+use std::f64::consts::FRAC_1_PI;
 
 /// Cosine-weighted hemisphere by Malley's method: lift a uniform point of the unit disk
 /// (pbrt-v4, §A.5.3). Uniform in projected solid angle.
@@ -38,8 +38,8 @@ pub fn cosine_hemisphere_pdf(cos_theta: f64) -> f64 {
 pub fn sample_uniform_hemisphere(u: DVec2) -> DVec3 {
     let z = u.x;
     let r = (1.0 - z * z).max(0.0).sqrt();
-    let phi = 2.0 * PI * u.y;
-    DVec3::new(r * phi.cos(), r * phi.sin(), z)
+    let (s, c) = sin_cos_turns(u.y);
+    DVec3::new(r * c, r * s, z)
 }
 
 /// Density of [`sample_uniform_hemisphere`] in solid angle: `1/(2π)` where `cos θ ≥ 0`.

@@ -6,6 +6,7 @@
 //! Directions are in the local frame of [`crate::space::Frame`] (`z` along the normal)
 //! unless a sampler says otherwise.
 
+mod angle;
 mod cone;
 mod disk;
 mod hemisphere;
@@ -15,6 +16,7 @@ mod spherical_rectangle;
 mod spherical_triangle;
 mod subtended;
 
+pub use angle::{sin_cos_octant, sin_cos_turns};
 pub use cone::{sample_uniform_cone, uniform_cone_pdf, SphereSolidAngle, UniformCone};
 pub use disk::{sample_uniform_disk_concentric, UniformDisk};
 pub use hemisphere::{

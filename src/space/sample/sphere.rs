@@ -1,6 +1,6 @@
 //! Uniform directions on the whole sphere.
 
-use super::{Measure, Sampled, Warp};
+use super::{sin_cos_turns, Measure, Sampled, Warp};
 use glam::{DVec2, DVec3};
 use std::f64::consts::PI;
 
@@ -9,8 +9,8 @@ use std::f64::consts::PI;
 pub fn sample_uniform_sphere(u: DVec2) -> DVec3 {
     let z = 1.0 - 2.0 * u.x;
     let r = (1.0 - z * z).max(0.0).sqrt();
-    let phi = 2.0 * PI * u.y;
-    DVec3::new(r * phi.cos(), r * phi.sin(), z)
+    let (s, c) = sin_cos_turns(u.y);
+    DVec3::new(r * c, r * s, z)
 }
 
 /// Density of [`sample_uniform_sphere`] in solid angle: `1/(4π)`.
