@@ -61,6 +61,17 @@ pub fn total_power(scene: &Scene) -> f64 {
     scene.area_emitter_power() + scene.delta_light_power()
 }
 
+/// Whether [`sample_particle`] reads `u_select`: not in a scene of one light (one area
+/// emitter and no delta light, or one delta light and no emitter), where a tracer then
+/// draws no number for the choice.
+pub fn chooses_light(scene: &Scene) -> bool {
+    let lights = scene.delta_lights().len();
+    match scene.single_emitter() {
+        Some(_) => lights > 0,
+        None => scene.area_emitter_power() > 0.0 || lights > 1,
+    }
+}
+
 /// Draws a particle from the scene's lights with three uniform numbers in `[0, 1)`: one
 /// to choose the light (by power), two pairs for the position and the direction. `None`
 /// when the scene emits nothing or the chosen light cannot be sampled.
@@ -203,5 +214,60 @@ mod tests {
             let expected = n as f64 * phi[k] / total;
             assert!((counts[k] as f64 - expected).abs() <= 1.0, "{counts:?}");
         }
+        assert!(chooses_light(&scene));
+    }
+
+    /// With one light there is nothing to choose: the particle is the same for every
+    /// `u_select` (so a tracer draws none); two lights, or a light and an emitter, are
+    /// chosen between.
+    #[test]
+    fn one_light_reads_no_selection_number() {
+        let disk = |z: f64| {
+            Primitive::new(
+                Disk::new(DVec3::new(0.0, 0.0, z), -DVec3::Z, 0.5).unwrap(),
+                Black,
+            )
+            .emitting(DiffuseEmission::new(2.0).unwrap())
+        };
+        let point = || PointLight::new(DVec3::new(0.0, 0.0, 3.0), 0.5).unwrap();
+        let mut b = SceneBuilder::new();
+        b.add(disk(1.0));
+        b.add(Primitive::new(
+            Disk::new(DVec3::ZERO, DVec3::Z, 5.0).unwrap(),
+            Black,
+        ));
+        let one_emitter = b.build().unwrap();
+        let mut b = SceneBuilder::new();
+        b.add(Primitive::new(
+            Disk::new(DVec3::ZERO, DVec3::Z, 5.0).unwrap(),
+            Black,
+        ));
+        b.add_light(point());
+        let one_point = b.build().unwrap();
+        for scene in [&one_emitter, &one_point] {
+            assert!(!chooses_light(scene));
+            let (uv, w) = (DVec2::new(0.3, 0.7), DVec2::new(0.6, 0.2));
+            let p = sample_particle(scene, 0.0, uv, w);
+            assert!(p.is_some());
+            for u in [0.25, 0.5, 0.999] {
+                assert_eq!(sample_particle(scene, u, uv, w), p);
+            }
+        }
+        let mut b = SceneBuilder::new();
+        b.add(disk(1.0));
+        b.add_light(point());
+        assert!(chooses_light(&b.build().unwrap()));
+        let mut b = SceneBuilder::new();
+        b.add_light(point());
+        b.add_light(point());
+        assert!(chooses_light(&b.build().unwrap()));
+        let mut b = SceneBuilder::new();
+        b.add(disk(1.0));
+        b.add(disk(2.0));
+        let two = b.build().unwrap();
+        assert!(chooses_light(&two));
+        assert!(super::super::lights::chooses_emitter(&two));
+        assert!(!super::super::lights::chooses_emitter(&one_emitter));
+        assert!(!super::super::lights::chooses_emitter(&one_point));
     }
 }

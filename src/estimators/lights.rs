@@ -216,6 +216,13 @@ pub fn area_light_pdf(
     pmf * sampling.pdf(shape, from, at.point, at.normal)
 }
 
+/// Whether [`sample_area_light`] reads `u_select`: not where at most one area emitter has
+/// power, so that a tracer then draws no number for the choice.
+#[inline]
+pub fn chooses_emitter(scene: &Scene) -> bool {
+    scene.single_emitter().is_none() && scene.area_emitter_power() > 0.0
+}
+
 /// Whether next-event estimation has anything to sample: an area emitter with power or
 /// a delta light.
 pub fn has_samplable_light(scene: &Scene) -> bool {

@@ -9,7 +9,7 @@
 //! sampling: `f_s* |cos θ| G We / p`), and MIS of that connection with particles that
 //! land on the sensor by BSDF sampling (Veach 1997, ch. 9).
 
-use super::emission::{sample_particle, ParticleOrigin};
+use super::emission::{chooses_light, sample_particle, ParticleOrigin};
 use super::estimator::{Applicability, Estimator};
 use super::mis::Heuristic;
 use super::rules::{Exact, Rules};
@@ -128,7 +128,7 @@ impl ParticleTracer {
         rng: &mut Generator,
         out: &mut Splats,
     ) -> bool {
-        let u = DVec2::new(rng.random(), rng.random());
+        let u = connection_uniforms(sensor.connection_draws(), rng);
         match origin {
             ParticleOrigin::Surface { x, scale } => {
                 let connection = sensor.sample_connection(x.point, u);
@@ -175,6 +175,17 @@ impl ParticleTracer {
             }
             ParticleOrigin::Beam => false,
         }
+    }
+}
+
+/// The uniform numbers of a connection: none (any value) where the sensor reads none
+/// (`draws`, its [`Sensor::connection_draws`]).
+#[inline]
+fn connection_uniforms(draws: bool, rng: &mut Generator) -> DVec2 {
+    if draws {
+        DVec2::new(rng.random(), rng.random())
+    } else {
+        DVec2::ZERO
     }
 }
 
@@ -261,8 +272,13 @@ impl ParticleTracer {
     ) {
         let walk = &self.walk;
         let mut r = rng.for_path();
-        // `sample_particle` returns `None` when `Σ Φ ≤ 0`.
-        let u_select: f64 = r.random();
+        // `sample_particle` returns `None` when `Σ Φ ≤ 0`; it reads `u_select` only
+        // where there are lights to choose between.
+        let u_select: f64 = if chooses_light(scene) {
+            r.random()
+        } else {
+            0.0
+        };
         let u_position = DVec2::new(r.random(), r.random());
         let u_direction = DVec2::new(r.random(), r.random());
         let Some(p) = sample_particle(scene, u_select, u_position, u_direction) else {
@@ -273,6 +289,7 @@ impl ParticleTracer {
         let deltas = sensor.deltas();
         let connects = !matches!(walk.next_event, NextEvent::None) && !deltas.direction;
         let lands = !deltas.position && !deltas.direction;
+        let draws = connects && sensor.connection_draws();
         let mut connected =
             connects && self.connect_origin(rules, scene, sensor, &p.origin, &mut r, out);
         let beta0 = p.weight;
@@ -316,7 +333,7 @@ impl ParticleTracer {
             // direction); a landing after one is BSDF sampling's alone.
             let connects_here = connects && !info.delta;
             if connects_here {
-                let u = DVec2::new(r.random(), r.random());
+                let u = connection_uniforms(draws, &mut r);
                 let connection = sensor.sample_connection(x.point, u);
                 if let Some(c) = &connection {
                     let wn = frame.to_local(c.direction);

@@ -6,7 +6,9 @@
 //! a depth limit and depth-resolved output (`Tᵏ Le` per `k`).
 
 use super::estimator::{Applicability, Estimator};
-use super::lights::{area_light_pdf, has_samplable_light, sample_area_light, EmitterSampling};
+use super::lights::{
+    area_light_pdf, chooses_emitter, has_samplable_light, sample_area_light, EmitterSampling,
+};
 use super::mis::Heuristic;
 use super::rules::{Exact, Rules};
 use super::splats::Splats;
@@ -93,7 +95,11 @@ impl PathTracer {
     ) -> f64 {
         let skips = &self.walk.skips;
         let test_visibility = !skips.visibility || scene.features().occlusion;
-        let u_select: f64 = rng.random();
+        let u_select: f64 = if chooses_emitter(scene) {
+            rng.random()
+        } else {
+            0.0
+        };
         let u = DVec2::new(rng.random(), rng.random());
         let mis = matches!(self.walk.next_event, NextEvent::Mis(_));
         let mut total = 0.0;

@@ -148,6 +148,12 @@ impl Scene {
         self.delta_power
     }
 
+    /// The one area emitter and its probability (1) when exactly one primitive emits:
+    /// then [`Scene::select_emitter`] reads no number.
+    pub fn single_emitter(&self) -> Option<(PrimitiveId, f64)> {
+        self.single_emitter
+    }
+
     /// An area emitter chosen with probability `Φ_k / Σ Φ` by `u ∈ [0, 1)`, with that
     /// probability; `None` when nothing emits.
     #[inline]

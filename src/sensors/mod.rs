@@ -139,6 +139,13 @@ pub trait Sensor: Send + Sync + Debug {
     /// sensor has a delta in direction).
     fn sample_connection(&self, from: DVec3, u: DVec2) -> Option<Connection>;
 
+    /// Whether [`Sensor::sample_connection`] reads its `u`: not where `from` alone fixes
+    /// the connection (a pinhole, a delta in position). A tracer then draws no numbers
+    /// for it, so that a quasi-random stream's dimensions go to what the sample varies in.
+    fn connection_draws(&self) -> bool {
+        true
+    }
+
     /// Checks that the sensor fits the scene (e.g. that a meter lies on a primitive).
     fn validate(&self, _scene: &Scene) -> Result<(), SensorError> {
         Ok(())

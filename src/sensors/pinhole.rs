@@ -292,4 +292,9 @@ impl Sensor for PinholeCamera {
             pdf: None,
         })
     }
+
+    /// The connection goes to the pinhole: no numbers.
+    fn connection_draws(&self) -> bool {
+        false
+    }
 }

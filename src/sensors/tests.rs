@@ -371,3 +371,30 @@ fn flat_meter_starts_match_the_general_path() {
         }
     }
 }
+
+/// A sensor that says its connection reads no numbers gives the same connection for any
+/// `u` (a tracer then passes it none); the irradiance meter, which samples a point of
+/// its region, says it reads them.
+#[test]
+fn a_connection_that_draws_nothing_does_not_depend_on_u() {
+    let cam =
+        PinholeCamera::new(DVec3::new(0.0, 0.0, 0.5), -DVec3::Z, DVec3::Y, 1.2, 3, 2).unwrap();
+    assert!(!cam.connection_draws());
+    let mut reached = 0;
+    for i in 0..200 {
+        let t = i as f64 / 200.0;
+        let from = DVec3::new(1.3 * t - 0.6, 0.4 - 0.9 * t, 0.0);
+        let c = cam.sample_connection(from, DVec2::ZERO);
+        for u in [DVec2::new(0.3, 0.9), DVec2::new(0.999, 0.001)] {
+            assert_eq!(cam.sample_connection(from, u), c, "from {from}, u {u}");
+        }
+        reached += usize::from(c.is_some());
+    }
+    assert!(
+        (50..200).contains(&reached),
+        "{reached} of 200 points reach the image"
+    );
+    let f = furnace_sphere(1.0, 1.0, 0.5).unwrap();
+    let meter = IrradianceMeter::whole(f.scene(), PrimitiveId(0)).unwrap();
+    assert!(meter.connection_draws());
+}
