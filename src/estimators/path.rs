@@ -410,10 +410,19 @@ impl PathTracer {
         rng: &mut Generator,
         out: &mut Splats,
     ) {
+        // The pairs the sensor reads, and no others.
+        let (position, direction) = sensor.ray_draws();
+        let pair = |read: bool, r: &mut Generator| {
+            if read {
+                DVec2::new(r.random(), r.random())
+            } else {
+                DVec2::ZERO
+            }
+        };
         for j in 0..sensor.measurements() {
             let mut r = rng.for_path();
-            let u1 = DVec2::new(r.random(), r.random());
-            let u2 = DVec2::new(r.random(), r.random());
+            let u1 = pair(position, &mut r);
+            let u2 = pair(direction, &mut r);
             if let Some(sr) = sensor.sample_ray(j, u1, u2) {
                 self.trace_by(rules, scene, sensor, sr, &mut r, out);
             }

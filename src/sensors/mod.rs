@@ -110,6 +110,13 @@ pub trait Sensor: Send + Sync + Debug {
         u_direction: DVec2,
     ) -> Option<SensorRay>;
 
+    /// Which of [`Sensor::sample_ray`]'s pairs it reads, `(u_position, u_direction)`:
+    /// fewer where `We` is a delta (a radiance meter reads neither). A tracer draws only
+    /// these, so that a quasi-random stream's dimensions go to what the sample varies in.
+    fn ray_draws(&self) -> (bool, bool) {
+        (true, true)
+    }
+
     /// `We(x₀, ω)/p_A(x₀)` and the direction density at a start vertex returned in
     /// [`SensorRay::start`]; `None` for sensors that return no start vertex.
     fn start_importance(

@@ -263,6 +263,11 @@ impl Sensor for PinholeCamera {
         })
     }
 
+    /// The pixel position alone (the pinhole is a delta in position).
+    fn ray_draws(&self) -> (bool, bool) {
+        (true, false)
+    }
+
     /// Pixel `j`'s mean of `Li(o, ω(p))` over its patch, by quadrature over the map of
     /// [`Sensor::sample_ray`] (uniform on the patch, weight 1).
     fn closed_form(&self, analytic: &dyn AnalyticScene) -> Result<Vec<f64>, ClosedFormError> {

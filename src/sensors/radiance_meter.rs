@@ -108,6 +108,10 @@ impl Sensor for RadianceMeter {
             measurement: 0,
         })
     }
+    /// Its one ray reads no numbers.
+    fn ray_draws(&self) -> (bool, bool) {
+        (false, false)
+    }
     /// No connection can reach a delta in direction.
     fn sample_connection(&self, _from: DVec3, _u: DVec2) -> Option<Connection> {
         None

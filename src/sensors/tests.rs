@@ -373,13 +373,32 @@ fn flat_meter_starts_match_the_general_path() {
 }
 
 /// A sensor that says its connection reads no numbers gives the same connection for any
-/// `u` (a tracer then passes it none); the irradiance meter, which samples a point of
-/// its region, says it reads them.
+/// `u` (a tracer then passes it none), and its rays do not depend on the pairs it says it
+/// does not read; the irradiance meter, which samples a point of its region and a
+/// direction, says it reads them all.
 #[test]
-fn a_connection_that_draws_nothing_does_not_depend_on_u() {
+fn what_a_sensor_says_it_does_not_read_does_not_move_it() {
+    let meter = RadianceMeter::new(DVec3::new(0.1, 0.2, 0.0), DVec3::Z).unwrap();
+    assert_eq!(meter.ray_draws(), (false, false));
+    let us = [DVec2::ZERO, DVec2::new(0.3, 0.9), DVec2::new(0.999, 0.001)];
+    let r = meter.sample_ray(0, DVec2::ZERO, DVec2::ZERO);
+    assert!(r.is_some());
+    for (a, b) in us.iter().zip(us.iter().rev()) {
+        assert_eq!(meter.sample_ray(0, *a, *b), r);
+    }
     let cam =
         PinholeCamera::new(DVec3::new(0.0, 0.0, 0.5), -DVec3::Z, DVec3::Y, 1.2, 3, 2).unwrap();
     assert!(!cam.connection_draws());
+    assert_eq!(cam.ray_draws(), (true, false));
+    for j in 0..cam.measurements() {
+        for p in us {
+            let r = cam.sample_ray(j, p, DVec2::ZERO);
+            assert!(r.is_some());
+            for d in us {
+                assert_eq!(cam.sample_ray(j, p, d), r);
+            }
+        }
+    }
     let mut reached = 0;
     for i in 0..200 {
         let t = i as f64 / 200.0;
@@ -397,4 +416,5 @@ fn a_connection_that_draws_nothing_does_not_depend_on_u() {
     let f = furnace_sphere(1.0, 1.0, 0.5).unwrap();
     let meter = IrradianceMeter::whole(f.scene(), PrimitiveId(0)).unwrap();
     assert!(meter.connection_draws());
+    assert_eq!(meter.ray_draws(), (true, true));
 }
