@@ -7,7 +7,8 @@
 //!
 //! `cargo run --release --example tail_calibration -- [SEEDS] [N] [K]` (defaults 100,
 //! 4096, 1024);
-//! with `TAIL_TOP=1` it prints the largest values and the fit of seed 0.
+//! with `TAIL_TOP=1` it prints the largest values and the fit of seed 0, with `TAIL_DUMP=1`
+//! each seed's `k̂(M)`, `k̂₆₄` and diagnosis (to stderr).
 
 use furnace::estimators::{BySolidAngle, Estimator, ParticleTracer, PathTracer, Splats};
 use furnace::scene::named::{furnace_box, AnalyticScene};
@@ -108,7 +109,7 @@ fn main() {
             continue;
         }
         let (mut flags, mut fails, mut fails_unflagged) = (0u64, 0u64, 0u64);
-        let (mut at_m, mut deep, mut no_fit) = (0u64, 0u64, 0u64);
+        let (mut at_m, mut deep, mut vetoed, mut no_fit) = (0u64, 0u64, 0u64, 0u64);
         let mut ks = Vec::new();
         for seed in 0..seeds {
             let mut rng = Generator::seed_from_u64(0x7a11_0000 + seed);
@@ -136,7 +137,14 @@ fn main() {
             let flagged = diagnosis.as_ref().is_ok_and(|d| d.heavy);
             at_m += u64::from(diagnosis.as_ref().is_ok_and(|d| d.fit.heavy()));
             deep += u64::from(diagnosis.as_ref().is_ok_and(|d| d.deep_heavy));
+            vetoed += u64::from(diagnosis.as_ref().is_ok_and(|d| d.fit.heavy() && !d.heavy));
             no_fit += u64::from(diagnosis.is_err());
+            if std::env::var_os("TAIL_DUMP").is_some() {
+                if let Ok(d) = diagnosis.as_ref() {
+                    let k64 = d.deep.as_ref().map_or(f64::NAN, |f| f.k);
+                    eprintln!("DUMP {name}|{seed}|{}|{k64}|{}", d.fit.k, d.heavy);
+                }
+            }
             ks.push(sketch.tail_fit().map(|t| t.k).unwrap_or(f64::NAN));
             let fail = !one_sample_t_test(&acc, expected, 1e-4)
                 .expect("t test")
@@ -148,7 +156,7 @@ fn main() {
         ks.sort_by(f64::total_cmp);
         let (lo, hi) = clopper_pearson(flags, seeds, 0.95).expect("interval");
         println!(
-            "{name:24} ({}) diagnosed heavy {flags}/{seeds} [{:.3}, {:.3}] (k̂(M) > 1/2: {at_m}, deep look: {deep}, no fit: {no_fit}), k̂(M) median {:.3}; t FAIL {fails} before, {fails_unflagged} after",
+            "{name:24} ({}) diagnosed heavy {flags}/{seeds} [{:.3}, {:.3}] (k̂(M) > 1/2: {at_m}, deep look: {deep}, vetoed by the deep look: {vetoed}, no fit: {no_fit}), k̂(M) median {:.3}; t FAIL {fails} before, {fails_unflagged} after",
             if heavy { "infinite variance" } else { "finite" },
             lo,
             hi,

@@ -111,7 +111,10 @@ pub struct TailDiagnosis {
     pub deep: Option<TailFit>,
     /// The deep look flags (`k̂₆₄ − 2 s.e. > 1/2`).
     pub deep_heavy: bool,
-    /// Either look flags: the variance is likely infinite, the interval not valid.
+    /// The deep look finds a finite upper end (`k̂₆₄ + 3 s.e. < 0`): it vetoes a flag at `M`.
+    pub deep_light: bool,
+    /// The deep look flags, or the fit at `M` flags without the deep look's veto: the
+    /// variance is likely infinite, the interval not valid.
     pub heavy: bool,
 }
 
@@ -129,6 +132,21 @@ impl fmt::Display for TailDiagnosis {
                 sig(1.0 / d.k, 2),
                 self.fit.exceedances,
                 sig(self.fit.k, 2)
+            ),
+            Some(d) if self.deep_light && self.fit.heavy() => write!(
+                f,
+                "the {} largest of {} values have tail index k̂ ≈ {} ± {}, but the {} largest \
+                 k̂ ≈ {} ± {}, significantly below 0 (a finite upper end): the wider fit \
+                 straddles the bend of a bounded tail (a crowd of values below a few spread \
+                 above them), not a power law, which is heavy at every depth; no consistent \
+                 sign of infinite variance",
+                self.fit.exceedances,
+                self.fit.count,
+                sig(self.fit.k, 2),
+                sig(self.fit.std_error, 1),
+                d.exceedances,
+                sig(d.k, 2),
+                sig(d.std_error, 1)
             ),
             _ => write!(f, "{}", self.fit),
         }

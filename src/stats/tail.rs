@@ -72,12 +72,14 @@ pub const MIN_EXCEEDANCES: usize = 10;
 /// 2 KiB per measurement (32 MiB for a 128 × 128 camera).
 ///
 /// On the furnace box's estimators with [`TailSketch::diagnose`] (`examples/
-/// tail_calibration.rs`, K = 1024; counts of seeds diagnosed heavy): area NEE on a
-/// radiance meter (infinite variance) 145/200 at N = 4096, 2/100 at 16 384, 65/100 at
-/// 65 536 (all by the deep look), 100/100 at 2²⁰ (the `M` fit, before the deep look
-/// existed); light tracing connected to a wall (infinite variance) 200/200, 99/100,
-/// 100/100; BSDF path tracing (radiance, wall) and MIS (finite) 0 of 200/100/100 each
-/// (BSDF sampling gives no fit at all: its values take few distinct values). NEE's
+/// tail_calibration.rs`, K = 1024; counts of seeds diagnosed heavy, as of the deep look's
+/// veto, at 8631b09): area NEE on a radiance meter (infinite variance) 160/200 at N = 4096
+/// (by the `M` fit; 166 without the veto), 0/100 at 16 384, 42/100 at 65 536 (the deep
+/// look), 100/100 at 2²⁰ (the `M` fit, before the deep look existed); area NEE on a wall
+/// and light tracing connected to a wall (infinite variance) 200/200, 100/100 (LT 99/100),
+/// 100/100; NEE by solid angle, BSDF path tracing (radiance, wall) and MIS (finite) 0 of
+/// 200/100/100 each (BSDF sampling gives no fit at all: its values take few distinct
+/// values). NEE's
 /// infinite-variance component is rare (about the top 0.1 % of samples), so at N ≈ 16 384
 /// it is neither in the `M` fit's bulk nor numerous enough for the deep look. (The
 /// replicas' variance check, `stats::replicas`, does not help here: its kurtosis
@@ -85,15 +87,46 @@ pub const MIN_EXCEEDANCES: usize = 10;
 pub const HEAVY_TAIL_K: f64 = 0.5;
 
 /// The deep look of [`TailSketch::diagnose`]: the fit to the 64 largest values, flagged
-/// when `k̂₆₄ − 2·s.e. > 1/2` (one-sided, z = 2).
+/// when `k̂₆₄ − 2·s.e. > 1/2` (one-sided, z = 2), and vetoing a flag of the fit at `M`
+/// when `k̂₆₄ + 3·s.e. < 0` (a finite upper end).
 ///
 /// Why: a renderer's infinite-variance component can be rare. Next-event estimation by
 /// area in the furnace box (`examples/tail_calibration.rs`) has its heavy part in about
 /// the top 0.1 % of samples; PSIS' `M = 3√N` (1.2 % at N = 65 536) fits the light bulk
-/// below it (k̂ median 0.18, flagged 0/100), while the top 64 are flagged 65/100. The
+/// below it (k̂ median 0.16, flagged 0/100), while the top 64 are flagged 42/100. The
 /// 2-s.e. margin keeps the second look from adding false flags: on the synthetic set of
 /// [`HEAVY_TAIL_K`] it flagged 0 of 1000 of every finite-variance case at N = 4096 and
 /// 65 536 (`stats::tail_tests::two_looks`).
+///
+/// The veto: a power law `P(X > x) ∝ x^{−a}` has `k = 1/a > 0` at every depth, so a top 64
+/// with a significantly negative shape (a finite upper end) is not one, whatever the fit
+/// at `M` says; that fit then straddles the bend of a bounded tail, a crowd of values just
+/// under an edge and a few spread above it. The particle tracer's MIS estimate on the
+/// quick suite's tilted-rectangle meter is such a bounded sum (a bounded term, plus a
+/// bounded landing in 2 % of the samples; variance 0.136 at every N): at N = 4096 its
+/// `M = 192` fit reads k̂ ≈ 0.96 (median of 400 seeds, a probe at de88564; 65 % of them in
+/// (½, 1), the rest dismissed by the gate as k̂ ≥ 1), its top 64 k̂₆₄ ≈ −0.57 (−0.30 at the
+/// 97.5th percentile); the veto clears 395 of the 400 (`z = 2`: 398; `z = 4`: 386). The
+/// quick suite's own seed (k̂ = 0.97, inconclusive before the veto) passes with it.
+/// Calibration (`stats::tail_tests::calibration`, K = 1024, 1000 seeds, seeds diagnosed
+/// heavy without → with the veto, Clopper–Pearson 95 %):
+///
+/// | data (true k)               | N = 4096 | N = 65 536 |
+/// |-----------------------------|----------|------------|
+/// | Pareto a = 1.8 (0.556)      | 712 → 712 [68 %, 74 %] | 839 → 839 [81 %, 86 %] |
+/// | Pareto a = 1.5 (0.667)      | 920 → 920 [90 %, 94 %] | 999 → 999 [99.4 %, 100 %] |
+/// | Pareto a = 2 (0.5)          | 505 → 505 | 505 → 505 |
+/// | rare heavy component (1)    | 6 → 6 | 512 → 512 [48 %, 54 %] |
+/// | crowd + spread: 98 % U[0, 1), 2 % U[1, 1.4) (finite) | 997 → 0 [0, 0.37 %] | 0 → 0 |
+///
+/// and unchanged for every other case of [`HEAVY_TAIL_K`]'s table. A veto at
+/// `k̂₆₄ + 2·s.e. < 1/2` (the deep flag's mirror) would take 2, 4, 2 (N = 4096) and 16,
+/// 5, 5 (N = 65 536) seeds of Pareto a = 1.8, 1.5, 2 (`two_looks`), and 77 of the 181
+/// flagged seeds of next-event estimation on the furnace box's radiance meter at
+/// N = 4096 (measured at de88564; its top 64 often look light: its heavy part is rarer
+/// than 64/N); this one
+/// takes none of the synthetic seeds and 6 of the 166 (at 8631b09), none at N = 16 384 or
+/// 65 536, none of the other infinite-variance cases, and none that failed the t test.
 pub const DEEP_TAIL_LEN: usize = 64;
 
 /// A value ordered by `f64::total_cmp`, for the heap.
@@ -284,8 +317,10 @@ impl TailSketch {
     }
 
     /// The heavy-tail diagnosis: the fit at `M` (flag `k̂ > 1/2`, [`HEAVY_TAIL_K`]) and, when
-    /// `M > 64`, the deep look at the 64 largest (flag `k̂ − 2 s.e. > 1/2`,
-    /// [`DEEP_TAIL_LEN`]); heavy if either flags.
+    /// `M > 64`, the deep look at the 64 largest ([`DEEP_TAIL_LEN`]). Heavy if the deep look
+    /// flags (`k̂₆₄ − 2 s.e. > 1/2`), or if the fit at `M` flags and the deep look does not
+    /// contradict it (`k̂₆₄ + 3 s.e. < 0`, a finite upper end, vetoes: a power law has none
+    /// at any depth).
     pub fn diagnose(&self) -> Result<TailDiagnosis, NoTailFit> {
         let fit = self.tail_fit()?;
         let deep = if fit.tail_len > DEEP_TAIL_LEN {
@@ -296,9 +331,11 @@ impl TailSketch {
         let deep_heavy = deep
             .as_ref()
             .is_some_and(|d| d.k - 2.0 * d.std_error > HEAVY_TAIL_K);
+        let deep_light = deep.as_ref().is_some_and(|d| d.k + 3.0 * d.std_error < 0.0);
         Ok(TailDiagnosis {
-            heavy: fit.heavy() || deep_heavy,
+            heavy: deep_heavy || (fit.heavy() && !deep_light),
             deep_heavy,
+            deep_light,
             fit,
             deep,
         })

@@ -2,6 +2,7 @@
 //! implementation, the reasons for no fit, and the calibration of the heavy-tail flag.
 
 use super::tail::{zhang_stephens, NoTailFit, TailSketch, DEEP_TAIL_LEN, HEAVY_TAIL_K};
+use crate::stats::clopper_pearson;
 use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64;
 
@@ -249,6 +250,60 @@ fn the_deep_look_finds_a_rare_heavy_component() {
     );
 }
 
+/// A bounded crowd and spread, the shape of the particle tracer's MIS estimate on the quick
+/// suite's tilted-rectangle meter (a bounded term, plus a bounded landing in 2 % of the
+/// samples): 98 % uniform on [0, 1), 2 % uniform on [1, 1.4). Its variance is finite, but
+/// at N = 4096 the M = 192 largest are ~110 values within 3 % under the edge 1 and ~80
+/// spread above it, which a Pareto fit reads as k̂ ≈ 0.9; the 64 largest (the spread
+/// alone) read k̂ ≈ −0.8.
+fn crowd_and_spread(rng: &mut Pcg64) -> f64 {
+    if rng.random::<f64>() < 0.02 {
+        1.0 + 0.4 * rng.random::<f64>()
+    } else {
+        rng.random()
+    }
+}
+
+/// Seeds of `seeds` at `n`, K = 1024, diagnosed heavy before the deep look's veto (either look
+/// flags: the rule before it) and by [`TailSketch::diagnose`].
+fn veto_counts(n: usize, seeds: u64, draw: &dyn Fn(&mut Pcg64) -> f64) -> (u64, u64) {
+    let (mut before, mut after) = (0, 0);
+    for seed in 0..seeds {
+        let Ok(d) = sketch_of(n, 1024, 3000 + seed, draw).diagnose() else {
+            continue;
+        };
+        before += u64::from(d.fit.heavy() || d.deep_heavy);
+        after += u64::from(d.heavy);
+        if d.fit.heavy() && !d.heavy {
+            assert!(d.deep_light, "{d}");
+            assert!(
+                d.to_string()
+                    .ends_with("no consistent sign of infinite variance"),
+                "{d}"
+            );
+        }
+    }
+    (before, after)
+}
+
+#[test]
+fn the_deep_look_vetoes_a_bounded_crowd_and_spread() {
+    let (before, after) = veto_counts(4096, 100, &crowd_and_spread);
+    println!(
+        "crowd and spread, 100 seeds at N = 4096: {before} heavy without the veto, {after} with it"
+    );
+    // Measured 100 and 0 of 100 (1000 seeds of `calibration`: 997 and 0).
+    assert!(before >= 80 && after <= 2, "{before} {after}");
+    // Sibling: a Pareto tail (a = 1.5, k = 2/3) at the same N and seeds keeps its flags —
+    // its 64 largest are as heavy as its 192 largest.
+    let (before, after) = veto_counts(4096, 100, &pareto(1.5));
+    println!(
+        "Pareto a = 1.5, 100 seeds at N = 4096: {before} heavy without the veto, {after} with it"
+    );
+    // Measured 94 and 94 of 100 (1000 seeds of `calibration`: 920 and 920).
+    assert!(after >= 85 && before - after <= 2, "{before} {after}");
+}
+
 #[test]
 fn diagnosis_in_words() {
     let heavy = sketch_of(65_536, 1024, 9, &pareto(0.8)).tail_fit().unwrap();
@@ -312,6 +367,8 @@ fn calibration() {
     ));
     all.push(("Pareto a=2.5", Box::new(pareto(2.5)), false));
     all.push(("Pareto a=2", Box::new(pareto(2.0)), true));
+    all.push(("rare heavy", Box::new(rare_heavy), true));
+    all.push(("crowd+spread", Box::new(crowd_and_spread), false));
     for n in [4096usize, 65_536] {
         for (name, draw, _) in all.iter() {
             let seeds = 1000;
@@ -322,6 +379,23 @@ fn calibration() {
                 q(0.5),
                 q(0.05),
                 q(0.95)
+            );
+            // `diagnose` without the deep look's veto (either look flags) and with it.
+            let (mut before, mut after) = (0u64, 0u64);
+            for seed in 0..seeds {
+                if let Ok(d) = sketch_of(n, 1024, 1000 + seed, draw.as_ref()).diagnose() {
+                    before += u64::from(d.fit.heavy() || d.deep_heavy);
+                    after += u64::from(d.heavy);
+                }
+            }
+            let ci = |c: u64| {
+                let (lo, hi) = clopper_pearson(c, seeds, 0.95).unwrap();
+                format!("{c} [{:.1} %, {:.1} %]", 100.0 * lo, 100.0 * hi)
+            };
+            println!(
+                "N={n:6} {name:16} diagnosed heavy of {seeds}: without the veto {}, with it {}",
+                ci(before),
+                ci(after)
             );
         }
     }
@@ -345,8 +419,13 @@ fn flags_infinite_variance_and_not_finite_variance() {
             "{name}: {} of 100 flagged at M, {diagnosed} by diagnose",
             flags[0]
         );
-        // The deep look adds no flag to these (1000 seeds: none).
-        assert_eq!(diagnosed as u64, flags[0], "{name}");
+        // The deep look adds no flag to these (1000 seeds: none), and its veto takes
+        // none away (1000 seeds: none).
+        assert!(
+            diagnosed as u64 <= flags[0] && flags[0] - diagnosed as u64 <= 2,
+            "{name}: {diagnosed} {}",
+            flags[0]
+        );
         if heavy {
             // Pareto a = 1.8 (k = 0.556) and 1.5 (k = 0.667): 71 % and 92 % over 1000 seeds.
             assert!(flags[0] >= 55, "{name}: {}", flags[0]);
@@ -370,21 +449,28 @@ fn two_looks() {
         false,
     ));
     all.push(("Pareto a=2", Box::new(pareto(2.0)), true));
+    all.push(("rare heavy", Box::new(rare_heavy), true));
+    all.push(("crowd+spread", Box::new(crowd_and_spread), false));
     for n in [4096usize, 65_536] {
         for (name, draw, _) in all.iter() {
             let seeds = 1000u64;
             let (mut at_m, mut at_quarter, mut either) = (0, 0, 0);
+            let mut vetoed = [0u64; 4];
             for seed in 0..seeds {
                 let s = sketch_of(n, 1024, 1000 + seed, draw.as_ref());
                 let a = s.tail_fit().is_ok_and(|f| f.heavy());
-                let b = s
-                    .tail_fit_at(64.min(s.tail_len()))
-                    .is_ok_and(|f| f.k - 2.0 * f.std_error > 0.5);
+                let deep = s.tail_fit_at(64.min(s.tail_len()));
+                let b = deep.as_ref().is_ok_and(|f| f.k - 2.0 * f.std_error > 0.5);
+                let rules = [(0.5, 2.0), (0.5, 3.0), (0.0, 2.0), (0.0, 3.0)];
+                for (v, (below, z)) in vetoed.iter_mut().zip(rules) {
+                    let light = deep.as_ref().is_ok_and(|f| f.k + z * f.std_error < below);
+                    *v += u64::from(a && light);
+                }
                 at_m += u64::from(a);
                 at_quarter += u64::from(b);
                 either += u64::from(a || b);
             }
-            println!("N={n:6} {name:16} flags of {seeds}: k̂(M) > 1/2 {at_m}, k̂(64) − 2 s.e. > 1/2 {at_quarter}, either {either}");
+            println!("N={n:6} {name:16} flags of {seeds}: k̂(M) > 1/2 {at_m}, k̂(64) − 2 s.e. > 1/2 {at_quarter}, either {either}; k̂(M) > 1/2 with k̂(64) + z s.e. < b, (b, z) = (½, 2), (½, 3), (0, 2), (0, 3): {vetoed:?}");
         }
     }
 }
