@@ -13,7 +13,7 @@ mod warp_check;
 
 use furnace::components::{CheckKind, Domain, SamplerCheck, Verdict};
 use furnace::space::sample::{
-    CosineHemisphere, SphereSolidAngle, UniformCone, UniformDisk, UniformHemisphere,
+    CosineHemisphere, DirectionCone, UniformCone, UniformDisk, UniformHemisphere,
     UniformParallelogram, UniformSphere, UniformTriangle, Warp,
 };
 use furnace::space::Measure;
@@ -56,8 +56,8 @@ impl WarpCase {
     }
 }
 
-fn sphere_solid_angle() -> SphereSolidAngle {
-    SphereSolidAngle::new(DVec3::new(0.3, -0.2, 0.1), DVec3::new(1.3, 0.8, 2.1), 1.1)
+fn sphere_solid_angle() -> DirectionCone {
+    DirectionCone::of_sphere(DVec3::new(0.3, -0.2, 0.1), DVec3::new(1.3, 0.8, 2.1), 1.1)
         .expect("origin is outside the sphere")
 }
 

@@ -13,7 +13,7 @@ a 1x1 pinhole camera of fov 90 at height 0.5 looking down sees the square
 
 import math
 
-PATH_FAMILY = ["path_bsdf", "path_nee", "path_mis_power"]
+PATH_FAMILY = ["path_bsdf", "path_nee", "path_nee_solid_angle", "path_mis_power"]
 PARTICLE_FAMILY = ["particle_connect", "particle_mis_power"]
 
 

@@ -10,8 +10,8 @@ use crate::components::{BsdfCheck, ComponentReport, Domain, Pictures, SamplerChe
 use crate::scene::bsdf::{Bsdf, Lambertian, OutgoingLobe, ShadingNormalLambertian};
 use crate::scene::shape::{Parallelogram, Shape, Triangle};
 use crate::space::sample::{
-    CosineHemisphere, SphereSolidAngle, SubtendedPoints, UniformCone, UniformDisk,
-    UniformHemisphere, UniformParallelogram, UniformSphere, UniformTriangle, Warp,
+    CosineHemisphere, DirectionCone, SubtendedPoints, UniformCone, UniformDisk, UniformHemisphere,
+    UniformParallelogram, UniformSphere, UniformTriangle, Warp,
 };
 use glam::DVec3;
 use std::path::{Path, PathBuf};
@@ -125,7 +125,7 @@ fn samplers() -> Vec<SamplerEntry> {
             name: "sphere-solid-angle",
             about: "a sphere of radius 1.1 by its solid angle from outside",
             make: || {
-                let s = SphereSolidAngle::new(
+                let s = DirectionCone::of_sphere(
                     DVec3::new(0.3, -0.2, 0.1),
                     DVec3::new(1.3, 0.8, 2.1),
                     1.1,

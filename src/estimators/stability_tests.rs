@@ -144,7 +144,9 @@ fn estimates_are_pinned_bit_for_bit() {
 /// suite's 216 estimates moved by at most 3·10⁻¹⁶ relative, no verdict changed); and
 /// the next-event and particle rows when tracers stopped drawing the numbers nothing
 /// reads (a one-emitter scene's choice of light, a pinhole's connection and its rays'
-/// direction pair), which moves every later draw of their streams.
+/// direction pair), which moves every later draw of their streams; and the disk rows of
+/// next-event estimation by solid angle when a disk's bounding cone became its own
+/// (`DirectionCone::of_disk`), not its bounding sphere's, a different sampler.
 const PINNED: &[(&str, &str, u64)] = &[
     ("furnace", "path_uniform", 0x9e531fb4a6e59b11),
     ("furnace", "path_bsdf", 0x9e531fb4a6e59b11),
@@ -169,7 +171,7 @@ const PINNED: &[(&str, &str, u64)] = &[
     ("disk", "path_uniform", 0x572aa5164dc83b91),
     ("disk", "path_bsdf", 0x572aa5164dc83b91),
     ("disk", "path_nee", 0xe62fb002980feb46),
-    ("disk", "path_nee_solid_angle", 0xb578456ca6c8823a),
+    ("disk", "path_nee_solid_angle", 0x213168fde9481304),
     ("disk", "path_mis_balance", 0x0b7ab9ab870f7b6d),
     ("disk", "path_mis_power", 0x97fb3ee7fd2dddc6),
     ("disk", "particle_bsdf", 0xa8c7f832281a39c5),
@@ -189,7 +191,7 @@ const PINNED: &[(&str, &str, u64)] = &[
     ("disk meter", "path_uniform", 0x9a4e379f1388127b),
     ("disk meter", "path_bsdf", 0x9a4e379f1388127b),
     ("disk meter", "path_nee", 0xc339826a10538416),
-    ("disk meter", "path_nee_solid_angle", 0x8aa9e31d06940bcd),
+    ("disk meter", "path_nee_solid_angle", 0x43b8513ede57534e),
     ("disk meter", "path_mis_balance", 0x9baa612023017fed),
     ("disk meter", "path_mis_power", 0x700d15457ec3439d),
     ("disk meter", "particle_bsdf", 0x85bdeef87dcaddac),

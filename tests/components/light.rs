@@ -104,8 +104,9 @@ impl LightSampling for ScaledSolidAngle {
 
 #[test]
 fn a_disk_by_its_bounding_cone_declines_draws_and_passes_and_its_scaled_twin_fails() {
-    // The cone of the disk's bounding sphere: directions that miss the disk give no
-    // point, so the pdf is a sub-density; the chi-square counts the declined draws.
+    // The disk's bounding cone (`DirectionCone::of_disk`; from off its axis): directions
+    // that miss the disk give no point, so the pdf is a sub-density; the chi-square counts
+    // the declined draws.
     let disk = disk_light();
     let cone = light_check(&disk).check(&BySolidAngle).unwrap();
     println!("{cone}");
@@ -122,5 +123,39 @@ fn a_disk_by_its_bounding_cone_declines_draws_and_passes_and_its_scaled_twin_fai
     );
     assert_eq!(cone.verdict(), Verdict::Pass, "{cone}");
     let scaled = light_check(&disk).check(&ScaledSolidAngle(0.9)).unwrap();
+    assert_failed_with_picture(&scaled, CheckKind::ChiSquare);
+}
+
+#[test]
+fn a_disk_from_inside_its_bounding_sphere_is_sampled_in_its_cone() {
+    // 0.45 in front of the centre of a disk of radius 0.5, on its axis: no cone of the
+    // bounding sphere there (the rule before `DirectionCone::of_disk`, which fell back to
+    // area sampling), the disk's own cone now, exact on the axis (no draw declined); its
+    // scaled twin fails at the same settings. (Off the axis the cone's cap is cut by the
+    // disk's outline, whose slivers the cap histogram's quadrature can miss.)
+    let disk = disk_light();
+    let from = disk.center() + 0.45 * disk.normal();
+    assert!(disk.bounding_cone(from).is_some());
+    let check = || {
+        LightCheck::new(&disk, from)
+            .samples(200_000)
+            .alpha(1e-4)
+            .seed(5)
+            .pictures(pictures())
+    };
+    let cone = check().check(&BySolidAngle).unwrap();
+    println!("{cone}");
+    for kind in [CheckKind::ChiSquare, CheckKind::PdfConsistency] {
+        assert_eq!(cone.verdict_of(kind), Verdict::Pass, "{cone}");
+    }
+    assert_eq!(cone.chi_square[0].declined, 0, "{cone}");
+    // The normalisation integrates over the disk's area parameterisation, where a
+    // density by solid angle from this close (cos θ_y/d² across the disk) is resolved to
+    // ~4e-5 only (∫ = 1.0000414 measured; 1.0000787 from 0.3): the cone is exact on the
+    // axis, 1 − cos θ_max = r²/(S (S + d)), so ∫ = Ω_disk/Ω_cone = 1 (`space::sample::
+    // cone`'s test checks the formula to 1e-9). By area the integrand is 1/|A|, exact.
+    let n = cone.check(CheckKind::Normalisation).unwrap();
+    assert!((n.figure.unwrap() - 1.0).abs() < 1e-4, "{cone}");
+    let scaled = check().check(&ScaledSolidAngle(0.9)).unwrap();
     assert_failed_with_picture(&scaled, CheckKind::ChiSquare);
 }

@@ -4,7 +4,7 @@ use super::plane::Plane;
 use super::{max_abs, Shape, ShapeHit, ShapePoint};
 use crate::scene::check;
 use crate::scene::error::SceneResult;
-use crate::space::sample::{sample_uniform_disk_concentric, SphereSolidAngle};
+use crate::space::sample::{sample_uniform_disk_concentric, DirectionCone};
 use crate::space::{Frame, Ray};
 use glam::{DVec2, DVec3};
 use std::f64::consts::PI;
@@ -77,9 +77,10 @@ impl Shape for Disk {
         self.project(self.center + d.x * f.s + d.y * f.t)
     }
 
-    /// The cone of the disk's bounding sphere (centre `c`, radius `r`).
-    fn bounding_cone(&self, from: DVec3) -> Option<SphereSolidAngle> {
-        SphereSolidAngle::new(from, self.center, self.radius)
+    /// The narrowest cone about the direction to the centre that holds the disk
+    /// ([`DirectionCone::of_disk`]); exact from points on its axis.
+    fn bounding_cone(&self, from: DVec3) -> Option<DirectionCone> {
+        DirectionCone::of_disk(from, self.center, self.plane.n, self.radius)
     }
 
     fn name(&self) -> &'static str {

@@ -21,7 +21,7 @@ pub use single::SinglePrecision;
 pub use sphere::Sphere;
 pub use triangle::Triangle;
 
-use crate::space::sample::{SphereSolidAngle, Subtended};
+use crate::space::sample::{DirectionCone, Subtended};
 use crate::space::Ray;
 use glam::{DVec2, DVec3};
 use std::fmt::Debug;
@@ -81,8 +81,9 @@ pub trait Shape: Send + Sync + Debug {
     /// A cone of directions from `from` that contains every direction towards the shape,
     /// for sampling it by solid angle (uniform in the cone; a direction that misses the
     /// shape carries nothing: Shirley, Wang & Zimmerman, TOG 15(1), 1996). `None` where
-    /// the shape offers none (the default; or `from` is inside its bounding sphere).
-    fn bounding_cone(&self, _from: DVec3) -> Option<SphereSolidAngle> {
+    /// the shape offers none (the default; a sphere from inside it, a disk from its
+    /// plane).
+    fn bounding_cone(&self, _from: DVec3) -> Option<DirectionCone> {
         None
     }
     /// Uniform sampling of the solid angle the shape subtends at `from`, where it offers

@@ -11,7 +11,7 @@
 //! `"precision": "f32"`.
 
 use super::{max_abs, Shape, ShapeHit, ShapePoint};
-use crate::space::sample::SphereSolidAngle;
+use crate::space::sample::DirectionCone;
 use crate::space::Ray;
 use glam::{DVec2, DVec3, Vec3};
 use std::sync::Arc;
@@ -95,7 +95,7 @@ impl Shape for SinglePrecision {
         self.inner.pdf_area()
     }
 
-    fn bounding_cone(&self, from: DVec3) -> Option<SphereSolidAngle> {
+    fn bounding_cone(&self, from: DVec3) -> Option<DirectionCone> {
         self.inner.bounding_cone(round(from).as_dvec3())
     }
 

@@ -14,7 +14,7 @@
 use super::{max_abs, offset_bound, Orientation, Shape, ShapeHit, ShapePoint};
 use crate::scene::check;
 use crate::scene::error::SceneResult;
-use crate::space::sample::{sample_uniform_cone, SphereSolidAngle};
+use crate::space::sample::{sample_uniform_cone, DirectionCone};
 use crate::space::{Frame, Ray};
 use glam::{DVec2, DVec3};
 use std::f64::consts::PI;
@@ -213,8 +213,8 @@ impl Shape for Sphere {
     }
 
     /// The cone of the sphere itself (exact: every direction in it hits the sphere).
-    fn bounding_cone(&self, from: DVec3) -> Option<SphereSolidAngle> {
-        SphereSolidAngle::new(from, self.center, self.radius)
+    fn bounding_cone(&self, from: DVec3) -> Option<DirectionCone> {
+        DirectionCone::of_sphere(from, self.center, self.radius)
     }
 
     fn name(&self) -> &'static str {

@@ -1,4 +1,5 @@
-//! Directions in a cone: the uniform spherical cap, and a sphere seen from outside.
+//! Directions in a cone: the uniform spherical cap, a sphere seen from outside, a disk's
+//! bounding cone.
 
 use super::{sin_cos_turns, Measure, Sampled, Warp};
 use crate::space::Frame;
@@ -57,26 +58,28 @@ impl Warp for UniformCone {
 }
 
 /// How far outside a sphere (relative to its radius) a point must be for
-/// [`SphereSolidAngle`]: points computed on the sphere lie within ~1e-16 of it, so 1e-6
+/// [`DirectionCone::of_sphere`]: points computed on the sphere lie within ~1e-16 of it, so 1e-6
 /// tells them apart from points outside with a wide margin.
 const OUTSIDE_MARGIN: f64 = 1e-6;
 
-/// Directions from `origin` towards a sphere seen from outside, uniform in the solid angle
-/// the sphere subtends: a cone of `sin θ_max = r / d` about the direction to the centre
-/// (pbrt-v4, §6.2.4; Shirley, Wang & Zimmerman, "Monte Carlo Techniques for Direct
-/// Lighting Calculations", TOG 15(1), 1996). Values are world-space unit directions.
+/// Directions from `origin` uniform in a cone (a cap of the sphere of directions) about an
+/// axis, in world space: the cone a sphere subtends from outside ([`DirectionCone::of_sphere`],
+/// exact) or one that bounds a disk ([`DirectionCone::of_disk`], a direction may miss it).
+/// Uniform sampling by solid angle of a shape's cone (Shirley, Wang & Zimmerman, "Monte
+/// Carlo Techniques for Direct Lighting Calculations", TOG 15(1), 1996; pbrt-v4, §6.2.4).
 #[derive(Clone, Copy, Debug)]
-pub struct SphereSolidAngle {
+pub struct DirectionCone {
     frame: Frame,
     one_minus_cos_max: f64,
 }
 
-impl SphereSolidAngle {
-    /// `None` when `origin` is inside the sphere, on it, or within a relative
+impl DirectionCone {
+    /// The cone a sphere subtends from `origin`: `sin θ_max = r / d` about the direction to
+    /// the centre. `None` when `origin` is inside the sphere, on it, or within a relative
     /// `OUTSIDE_MARGIN` (1e-6) of it: there the cone degenerates to a hemisphere whose
     /// directions, cast from a point on the surface itself, find that same point again,
     /// and area sampling is the right tool.
-    pub fn new(origin: DVec3, center: DVec3, radius: f64) -> Option<Self> {
+    pub fn of_sphere(origin: DVec3, center: DVec3, radius: f64) -> Option<Self> {
         let to_center = center - origin;
         let d2 = to_center.length_squared();
         let sin2_max = radius * radius / d2;
@@ -93,23 +96,60 @@ impl SphereSolidAngle {
         })
     }
 
-    /// The solid angle subtended by the sphere, `2π (1 − cos θ_max)`.
+    /// The narrowest cone about the direction `a` to a disk's centre (distance `d`; unit
+    /// normal `n`, radius `r`) that holds the disk. A rim point at `t = a·(p − c)/r ∈
+    /// [−ρ, ρ]`, `ρ = √(1 − (a·n)²)`, is seen at `cos θ = (d + r t)/√(d² + r² + 2 r d t)`,
+    /// which is least at `t = max(−ρ, −r/d)` (its derivative has the sign of `r + d t`).
+    /// There `1 − cos θ_max` is `r² (a·n)² / (S (S + d − r ρ))` with `S² = d² + r² − 2 r d ρ`
+    /// (at `t = −ρ`), or the bounding sphere's `(r/d)² / (1 + cos θ_max)` (at `t = −r/d`:
+    /// that rim point is on the sphere's tangent cone). The cap holds the whole disk, not
+    /// only its rim: its complement is a connected cap about `−a`, a direction off the
+    /// side of the disk's plane that the disk is on, and it meets no rim point. Exact
+    /// (every direction hits) from points on the disk's axis. `None` from the disk's plane
+    /// (it subtends no solid angle there) or a degenerate input.
+    pub fn of_disk(origin: DVec3, center: DVec3, normal: DVec3, radius: f64) -> Option<Self> {
+        let to_center = center - origin;
+        let d = to_center.length();
+        let a = to_center / d;
+        let an = a.dot(normal);
+        if !(d > 0.0 && an.abs() > 1e-9 && radius > 0.0 && d.is_finite()) {
+            return None;
+        }
+        let rho = (1.0 - an * an).max(0.0).sqrt();
+        let r_over_d = radius / d;
+        let one_minus_cos_max = if rho >= r_over_d {
+            let sin2 = r_over_d * r_over_d;
+            sin2 / (1.0 + (1.0 - sin2).sqrt())
+        } else {
+            let near = d - radius * rho;
+            let s = (d * d + radius * radius - 2.0 * radius * d * rho).sqrt();
+            radius * radius * an * an / (s * (s + near))
+        };
+        // A relative 1e-12 so that rim directions, rounded, stay inside.
+        let one_minus_cos_max = (one_minus_cos_max * (1.0 + 1e-12)).min(2.0);
+        one_minus_cos_max.is_finite().then(|| Self {
+            frame: Frame::from_normal(a),
+            one_minus_cos_max,
+        })
+    }
+
+    /// The cone's solid angle, `2π (1 − cos θ_max)`.
     pub fn solid_angle(&self) -> f64 {
         2.0 * PI * self.one_minus_cos_max
     }
 
-    /// The unit direction from the origin to the sphere's centre (the cone's axis).
+    /// The cone's unit axis (towards the sphere's or the disk's centre).
     pub fn axis(&self) -> DVec3 {
         self.frame.n
     }
 
-    /// `1 − cos θ_max` of the cone the sphere subtends.
+    /// `1 − cos θ_max` of the cone.
     pub fn one_minus_cos_max(&self) -> f64 {
         self.one_minus_cos_max
     }
 }
 
-impl Warp for SphereSolidAngle {
+impl Warp for DirectionCone {
     type Value = DVec3;
     fn measure(&self) -> Measure {
         Measure::SolidAngle
@@ -141,10 +181,68 @@ mod tests {
         for i in 0..1000 {
             let u = DVec2::new((i as f64 + 0.5) / 1000.0, (i as f64 * 0.618_034).fract());
             let on = center + radius * sample_uniform_sphere(u);
-            assert!(SphereSolidAngle::new(on, center, radius).is_none(), "{on}");
-            assert!(SphereSolidAngle::new(center + 0.5 * (on - center), center, radius).is_none());
+            assert!(
+                DirectionCone::of_sphere(on, center, radius).is_none(),
+                "{on}"
+            );
+            assert!(
+                DirectionCone::of_sphere(center + 0.5 * (on - center), center, radius).is_none()
+            );
         }
         let outside = center + DVec3::new(0.0, 0.0, radius * (1.0 + 1e-3));
-        assert!(SphereSolidAngle::new(outside, center, radius).is_some());
+        assert!(DirectionCone::of_sphere(outside, center, radius).is_some());
+    }
+
+    /// A disk's cone against brute force: every rim point (4096 of them) and a ring
+    /// inside are in it, and the widest of those rim points is on its edge to the rim's
+    /// sampling (the cone is the narrowest about its axis); exact, `1 − d/√(d² + r²)`, from
+    /// the axis.
+    #[test]
+    fn a_disk_cone_holds_the_disk_and_no_more() {
+        let mut worst_gap = 0.0f64;
+        for i in 0..400 {
+            let g = |k: f64| ((i as f64 + 0.5) * k).fract();
+            let center = DVec3::new(g(0.618) - 0.5, g(0.414) - 0.5, 2.0 * g(0.732));
+            let normal = sample_uniform_sphere(DVec2::new(g(0.236), g(0.171)));
+            let radius = 0.05 + 2.0 * g(0.309);
+            let origin = 3.0 * (DVec3::new(g(0.577), g(0.707), g(0.866)) - 0.5);
+            let Some(cone) = DirectionCone::of_disk(origin, center, normal, radius) else {
+                assert!((center - origin).normalize().dot(normal).abs() < 1e-9);
+                continue;
+            };
+            let f = Frame::from_normal(normal);
+            let mut widest = 0.0f64;
+            for k in 0..4096 {
+                let (s, c) = (2.0 * PI * k as f64 / 4096.0).sin_cos();
+                for scale in [1.0, 0.5] {
+                    let p = center + scale * radius * (c * f.s + s * f.t);
+                    let w = (p - origin).normalize();
+                    assert!(
+                        cone.pdf(&w) > 0.0,
+                        "{origin} {center} {normal} {radius} {p}"
+                    );
+                    if scale == 1.0 {
+                        widest = widest.max(0.5 * (w - cone.axis()).length_squared());
+                    }
+                }
+            }
+            worst_gap = worst_gap.max(1.0 - widest / cone.one_minus_cos_max());
+            // Sibling: the cone of a disk 10 % smaller misses some rim point.
+            if let Some(narrow) = DirectionCone::of_disk(origin, center, normal, 0.9 * radius) {
+                let missed = (0..4096).any(|k| {
+                    let (s, c) = (2.0 * PI * k as f64 / 4096.0).sin_cos();
+                    let p = center + radius * (c * f.s + s * f.t);
+                    narrow.pdf(&(p - origin).normalize()) == 0.0
+                });
+                assert!(missed, "{origin} {center} {normal} {radius}");
+            }
+        }
+        // The sampled rim misses the exact widest point by at most an angle 2π/4096.
+        assert!(worst_gap < 1e-4, "{worst_gap}");
+        let (d, r) = (1.3, 0.7);
+        let on_axis = DirectionCone::of_disk(DVec3::ZERO, DVec3::new(0.0, 0.0, d), -DVec3::Z, r);
+        let exact = 1.0 - d / (d * d + r * r).sqrt();
+        assert!((on_axis.unwrap().one_minus_cos_max() / exact - 1.0).abs() < 1e-9);
+        assert!(DirectionCone::of_disk(DVec3::X, DVec3::ZERO, DVec3::Z, 1.0).is_none());
     }
 }

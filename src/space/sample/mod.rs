@@ -17,7 +17,7 @@ mod spherical_triangle;
 mod subtended;
 
 pub use angle::{sin_cos_octant, sin_cos_turns};
-pub use cone::{sample_uniform_cone, uniform_cone_pdf, SphereSolidAngle, UniformCone};
+pub use cone::{sample_uniform_cone, uniform_cone_pdf, DirectionCone, UniformCone};
 pub use disk::{sample_uniform_disk_concentric, UniformDisk};
 pub use hemisphere::{
     cosine_hemisphere_pdf, cosine_hemisphere_projected_pdf, sample_cosine_hemisphere,
