@@ -108,7 +108,8 @@ impl<S: LightSampling + ?Sized> LightWarp<'_, S> {
 /// Checks of light sampling from a point under construction. Defaults as for
 /// [`super::SamplerCheck`]: 200 000 samples at α = 1e-4, seed `0x11647`, 10 000 draws
 /// for pdf consistency (relative 1e-9); normalisation to 1e-6 (a 16-point rule on 8
-/// panels per axis of the shape's area parameterisation).
+/// panels per axis of each of the four triangles of the shape's area parameterisation,
+/// Duffy's map from the centre, which follows the disk's concentric map).
 pub struct LightCheck<'a> {
     shape: &'a dyn Shape,
     from: DVec3,
@@ -219,7 +220,7 @@ impl<'a> LightCheck<'a> {
             );
         }
         let area_pdf = self.shape.pdf_area();
-        let integral = rule.integrate_2d([0.0, 1.0], [0.0, 1.0], |q| {
+        let integral = rule.integrate_unit_square_by_triangles(|q| {
             let y = self.shape.sample_area(DVec2::new(q[0], q[1]));
             let d = y.point - self.from;
             let d2 = d.length_squared();

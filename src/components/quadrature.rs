@@ -55,6 +55,32 @@ impl Rule {
         sum
     }
 
+    /// `∫∫ f` over the unit square as the sum over the four triangles its diagonals cut,
+    /// each from the centre by Duffy's map `u = c + s (b − c + t (b′ − b))`,
+    /// `du = s |det(b − c, b′ − b)| ds dt` (Duffy, SIAM J. Numer. Anal. 19, 1982). A map
+    /// that is smooth only piecewise on those triangles, as the concentric map of the disk
+    /// is (Shirley & Chiu 1997: `r` and `φ` are `s` and an affine function of `t` there),
+    /// is integrated to the rule's order instead of to `O(h²)` at its kinks; a smooth
+    /// integrand stays smooth.
+    pub(crate) fn integrate_unit_square_by_triangles(&self, f: impl Fn([f64; 2]) -> f64) -> f64 {
+        const CORNERS: [[f64; 2]; 5] = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.0, 0.0]];
+        let c = [0.5, 0.5];
+        CORNERS
+            .windows(2)
+            .map(|w| {
+                let (b, b2) = (w[0], w[1]);
+                let e = [b[0] - c[0], b[1] - c[1]];
+                let g = [b2[0] - b[0], b2[1] - b[1]];
+                let det = (e[0] * g[1] - e[1] * g[0]).abs();
+                self.integrate_2d([0.0, 1.0], [0.0, 1.0], |q| {
+                    let (s, t) = (q[0], q[1]);
+                    let u = [c[0] + s * (e[0] + t * g[0]), c[1] + s * (e[1] + t * g[1])];
+                    s * det * f(u)
+                })
+            })
+            .sum()
+    }
+
     /// `∫_{S²} f dσ` as the sum of the two hemispheres, each in `(cos θ, φ)`.
     pub(crate) fn integrate_sphere(&self, f: impl Fn(DVec3) -> f64) -> f64 {
         let g = |z: f64, phi: f64| {
@@ -82,5 +108,21 @@ mod tests {
         assert!((sq - 8.0).abs() < 1e-12);
         // A wrong answer is told apart: ∫ z² dσ is not 4π.
         assert!((r.integrate_sphere(|w| w.z * w.z) - 4.0 * PI).abs() > 1.0);
+    }
+
+    /// The triangles tile the square (`∫ 1 = 1`, `∫ u₀ u₁ = 1/4`), and a function with
+    /// kinks on the diagonals (`max(|u₀ − ½|, |u₁ − ½|)`, the concentric map's radius,
+    /// `∫ = 1/3`) is exact by triangles but not on the tensor grid.
+    #[test]
+    fn triangles_tile_the_square_and_follow_the_diagonal_kinks() {
+        let r = Rule::new(16, 8);
+        assert!((r.integrate_unit_square_by_triangles(|_| 1.0) - 1.0).abs() < 1e-14);
+        let xy = r.integrate_unit_square_by_triangles(|u| u[0] * u[1]);
+        assert!((xy - 0.25).abs() < 1e-14);
+        let radius = |u: [f64; 2]| (u[0] - 0.5).abs().max((u[1] - 0.5).abs());
+        let by_triangles = r.integrate_unit_square_by_triangles(radius);
+        assert!((by_triangles - 1.0 / 3.0).abs() < 1e-14, "{by_triangles}");
+        let on_grid = r.integrate_2d([0.0, 1.0], [0.0, 1.0], radius);
+        assert!((on_grid - 1.0 / 3.0).abs() > 1e-8, "{on_grid}");
     }
 }

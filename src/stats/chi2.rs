@@ -238,6 +238,21 @@ pub fn chi2_test(
             });
         }
     }
+    // A cell whose quadrature nodes all miss the support (a sliver of it cut off by the
+    // cell's edge) has `E = 0` though samples may land there: before they count as
+    // samples where the pdf is 0, the first `REFINED` such cells are integrated again
+    // `REFINE` times finer per axis (a pdf that is 0 there stays 0).
+    const REFINE: usize = 16;
+    const REFINED: usize = 64;
+    for c in cells
+        .iter_mut()
+        .filter(|c| c.expected == 0.0 && c.observed > 0.0)
+        .take(REFINED)
+    {
+        let integral = integrate(&pdf, c.x, c.y, config.sub_cells * REFINE)?;
+        pdf_integral += integral;
+        c.expected = n * integral;
+    }
     let zero_expected_hit = cells
         .iter()
         .find(|c| c.expected == 0.0 && c.observed > 0.0)
@@ -453,6 +468,25 @@ mod tests {
             !r.passed && r.to_string().contains("pdf integrates to 0"),
             "{r}"
         );
+    }
+
+    /// A support that ends 1 % of a cell past a cell edge, nearer than any of the cell's
+    /// quadrature nodes: the samples in that sliver are counted against the cell's finer
+    /// integral, not as samples where the pdf is 0 (which
+    /// `zero_pdf_cell_hit_fails_and_is_named` still catches).
+    #[test]
+    fn a_sliver_of_support_past_a_cell_edge_is_integrated_finer() {
+        let edge = 10.0 / 21.0 + 0.01 / 21.0;
+        let mut s = uniform(50_000, 7);
+        for p in &mut s {
+            p[0] *= edge;
+        }
+        let sliver = s.iter().filter(|p| p[0] >= 10.0 / 21.0).count();
+        assert!(sliver > 10, "{sliver}");
+        let pdf = |p: [f64; 2]| if p[0] < edge { 1.0 / edge } else { 0.0 };
+        let r = chi2_test(&Chi2Config::default(), &UNIT, &s, pdf).unwrap();
+        assert!(r.zero_expected_hit.is_none() && r.passed, "{r}");
+        assert!((r.pdf_integral - 1.0).abs() < 1e-3, "{r}");
     }
 
     #[test]

@@ -128,34 +128,58 @@ fn a_disk_by_its_bounding_cone_declines_draws_and_passes_and_its_scaled_twin_fai
 
 #[test]
 fn a_disk_from_inside_its_bounding_sphere_is_sampled_in_its_cone() {
-    // 0.45 in front of the centre of a disk of radius 0.5, on its axis: no cone of the
-    // bounding sphere there (the rule before `DirectionCone::of_disk`, which fell back to
-    // area sampling), the disk's own cone now, exact on the axis (no draw declined); its
-    // scaled twin fails at the same settings. (Off the axis the cone's cap is cut by the
-    // disk's outline, whose slivers the cap histogram's quadrature can miss.)
+    // Near a disk of radius 0.5 (inside its bounding sphere, which has no cone there: the
+    // rule before `DirectionCone::of_disk`, which fell back to area sampling), on its axis
+    // and off it (and just outside it). On the axis the cone is exact (no draw declined) and `∫ p_σ dσ = 1` to
+    // the quadrature's 1e-6 by the area parameterisation's four triangles (on the tensor
+    // grid the concentric map's kinks left 4e-5 at 0.45, 1.9e-3 at 0.05); off it the
+    // outline cuts the cap's cells, and slivers the cell quadrature misses are integrated
+    // finer rather than counted as samples where the pdf is 0. Siblings at the same
+    // settings: the density scaled by 0.9 fails the chi-square, by 1 + 1e-5 the
+    // normalisation.
     let disk = disk_light();
-    let from = disk.center() + 0.45 * disk.normal();
-    assert!(disk.bounding_cone(from).is_some());
-    let check = || {
+    let (c, n) = (disk.center(), disk.normal());
+    let t = n.cross(DVec3::Y).normalize();
+    let check = |from: DVec3| {
+        assert!(disk.bounding_cone(from).is_some());
         LightCheck::new(&disk, from)
             .samples(200_000)
             .alpha(1e-4)
             .seed(5)
             .pictures(pictures())
     };
-    let cone = check().check(&BySolidAngle).unwrap();
-    println!("{cone}");
-    for kind in [CheckKind::ChiSquare, CheckKind::PdfConsistency] {
-        assert_eq!(cone.verdict_of(kind), Verdict::Pass, "{cone}");
+    // Inside the bounding sphere but for the last two, where the cells' quadrature had
+    // left samples in slivers of zero expected count.
+    for (h, off) in [
+        (0.05, 0.0),
+        (0.45, 0.0),
+        (0.2, 0.3),
+        (0.1, 0.4),
+        (0.3, 0.45),
+        (0.3, 0.7),
+    ] {
+        let from = c + h * n + off * t;
+        let cone = check(from).check(&BySolidAngle).unwrap();
+        println!("{cone}");
+        for kind in [CheckKind::ChiSquare, CheckKind::PdfConsistency] {
+            assert_eq!(cone.verdict_of(kind), Verdict::Pass, "{cone}");
+        }
+        let normalisation = cone.verdict_of(CheckKind::Normalisation);
+        if off == 0.0 {
+            assert_eq!(cone.chi_square[0].declined, 0, "{cone}");
+            assert_eq!(normalisation, Verdict::Pass, "{cone}");
+        } else {
+            assert!(cone.chi_square[0].declined > 0, "{cone}");
+            assert_eq!(normalisation, Verdict::NotApplicable, "{cone}");
+        }
     }
-    assert_eq!(cone.chi_square[0].declined, 0, "{cone}");
-    // The normalisation integrates over the disk's area parameterisation, where a
-    // density by solid angle from this close (cos θ_y/d² across the disk) is resolved to
-    // ~4e-5 only (∫ = 1.0000414 measured; 1.0000787 from 0.3): the cone is exact on the
-    // axis, 1 − cos θ_max = r²/(S (S + d)), so ∫ = Ω_disk/Ω_cone = 1 (`space::sample::
-    // cone`'s test checks the formula to 1e-9). By area the integrand is 1/|A|, exact.
-    let n = cone.check(CheckKind::Normalisation).unwrap();
-    assert!((n.figure.unwrap() - 1.0).abs() < 1e-4, "{cone}");
-    let scaled = check().check(&ScaledSolidAngle(0.9)).unwrap();
+    let on_axis = c + 0.45 * n;
+    let scaled = check(on_axis).check(&ScaledSolidAngle(0.9)).unwrap();
     assert_failed_with_picture(&scaled, CheckKind::ChiSquare);
+    let slightly = check(on_axis).check(&ScaledSolidAngle(1.0 + 1e-5)).unwrap();
+    assert_eq!(
+        slightly.verdict_of(CheckKind::Normalisation),
+        Verdict::Fail,
+        "{slightly}"
+    );
 }
