@@ -55,13 +55,9 @@ impl Rule {
         sum
     }
 
-    /// `∫∫ f` over the unit square as the sum over the four triangles its diagonals cut,
-    /// each from the centre by Duffy's map `u = c + s (b − c + t (b′ − b))`,
-    /// `du = s |det(b − c, b′ − b)| ds dt` (Duffy, SIAM J. Numer. Anal. 19, 1982). A map
-    /// that is smooth only piecewise on those triangles, as the concentric map of the disk
-    /// is (Shirley & Chiu 1997: `r` and `φ` are `s` and an affine function of `t` there),
-    /// is integrated to the rule's order instead of to `O(h²)` at its kinks; a smooth
-    /// integrand stays smooth.
+    /// `∫∫ f` over the unit square as the four triangles its diagonals cut, each by Duffy's
+    /// map from the centre (`du = s |det| ds dt`; Duffy, SIAM J. Numer. Anal. 19, 1982), on
+    /// each of which the disk's concentric map (Shirley & Chiu 1997) is smooth.
     pub(crate) fn integrate_unit_square_by_triangles(&self, f: impl Fn([f64; 2]) -> f64) -> f64 {
         const CORNERS: [[f64; 2]; 5] = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.0, 0.0]];
         let c = [0.5, 0.5];

@@ -146,7 +146,8 @@ fn estimates_are_pinned_bit_for_bit() {
 /// reads (a one-emitter scene's choice of light, a pinhole's connection and its rays'
 /// direction pair), which moves every later draw of their streams; and the disk rows of
 /// next-event estimation by solid angle when a disk's bounding cone became its own
-/// (`DirectionCone::of_disk`), not its bounding sphere's, a different sampler.
+/// (`DirectionCone::of_disk`), not its bounding sphere's, a different sampler, and the
+/// off-axis one again when its cone was computed without cancellation (an ulp).
 const PINNED: &[(&str, &str, u64)] = &[
     ("furnace", "path_uniform", 0x9e531fb4a6e59b11),
     ("furnace", "path_bsdf", 0x9e531fb4a6e59b11),
@@ -171,7 +172,7 @@ const PINNED: &[(&str, &str, u64)] = &[
     ("disk", "path_uniform", 0x572aa5164dc83b91),
     ("disk", "path_bsdf", 0x572aa5164dc83b91),
     ("disk", "path_nee", 0xe62fb002980feb46),
-    ("disk", "path_nee_solid_angle", 0x213168fde9481304),
+    ("disk", "path_nee_solid_angle", 0xca9ea5bd5d2c6dd1),
     ("disk", "path_mis_balance", 0x0b7ab9ab870f7b6d),
     ("disk", "path_mis_power", 0x97fb3ee7fd2dddc6),
     ("disk", "particle_bsdf", 0xa8c7f832281a39c5),

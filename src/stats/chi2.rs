@@ -121,8 +121,8 @@ pub struct Chi2Report {
     pub outside_domain: usize,
     /// Total number of samples given.
     pub samples: usize,
-    /// `∫ pdf` over the domain by the same quadrature (should be 1 if the sampler never
-    /// leaves the domain).
+    /// `∫ pdf` over the domain by the cells' quadrature, finer in the cells refined for a
+    /// sliver of support (should be 1 if the sampler never leaves the domain).
     pub pdf_integral: f64,
     /// Histogram resolution used.
     pub resolution: [usize; 2],
@@ -199,19 +199,21 @@ pub fn chi2_test(
     let (wx, wy) = (domain.x[1] - domain.x[0], domain.y[1] - domain.y[0]);
     let mut observed = vec![0.0f64; rx * ry];
     let mut outside_domain = 0;
+    // Also false for NaN, for which every comparison is false.
+    let in_domain = |s: &[f64; 2]| {
+        s[0] >= domain.x[0] && s[0] <= domain.x[1] && s[1] >= domain.y[0] && s[1] <= domain.y[1]
+    };
+    let cell_of = |s: &[f64; 2]| {
+        let ix = (((s[0] - domain.x[0]) / wx * rx as f64) as usize).min(rx - 1);
+        let iy = (((s[1] - domain.y[0]) / wy * ry as f64) as usize).min(ry - 1);
+        iy * rx + ix
+    };
     for s in samples {
-        let inside = s[0] >= domain.x[0]
-            && s[0] <= domain.x[1]
-            && s[1] >= domain.y[0]
-            && s[1] <= domain.y[1];
-        if !inside {
-            // Also catches NaN, for which every comparison is false.
+        if !in_domain(s) {
             outside_domain += 1;
             continue;
         }
-        let ix = (((s[0] - domain.x[0]) / wx * rx as f64) as usize).min(rx - 1);
-        let iy = (((s[1] - domain.y[0]) / wy * ry as f64) as usize).min(ry - 1);
-        observed[iy * rx + ix] += 1.0;
+        observed[cell_of(s)] += 1.0;
     }
     let n = samples.len() as f64;
     let mut cells = Vec::with_capacity(rx * ry);
@@ -238,20 +240,31 @@ pub fn chi2_test(
             });
         }
     }
-    // A cell whose quadrature nodes all miss the support (a sliver of it cut off by the
-    // cell's edge) has `E = 0` though samples may land there: before they count as
-    // samples where the pdf is 0, the first `REFINED` such cells are integrated again
-    // `REFINE` times finer per axis (a pdf that is 0 there stays 0).
+    // A cell whose quadrature nodes all miss the support (a sliver of it past the cell's
+    // edge) has `E = 0` though samples may land there. If the pdf is positive at each of
+    // its samples, the first `REFINED` such cells are integrated `REFINE` times finer per
+    // axis; a sample where the pdf is 0 keeps its cell a hit.
     const REFINE: usize = 16;
     const REFINED: usize = 64;
-    for c in cells
-        .iter_mut()
-        .filter(|c| c.expected == 0.0 && c.observed > 0.0)
+    let suspects: Vec<usize> = (0..cells.len())
+        .filter(|&i| cells[i].expected == 0.0 && cells[i].observed > 0.0)
         .take(REFINED)
-    {
-        let integral = integrate(&pdf, c.x, c.y, config.sub_cells * REFINE)?;
-        pdf_integral += integral;
-        c.expected = n * integral;
+        .collect();
+    if !suspects.is_empty() {
+        let mut pdf_zero_at_a_sample = vec![false; cells.len()];
+        for p in samples.iter().filter(|p| in_domain(p)) {
+            let i = cell_of(p);
+            if cells[i].expected == 0.0 {
+                let v = pdf(*p);
+                pdf_zero_at_a_sample[i] |= v <= 0.0 || v.is_nan();
+            }
+        }
+        for i in suspects.into_iter().filter(|&i| !pdf_zero_at_a_sample[i]) {
+            let c = &mut cells[i];
+            let integral = integrate(&pdf, c.x, c.y, config.sub_cells * REFINE)?;
+            pdf_integral += integral;
+            c.expected = n * integral;
+        }
     }
     let zero_expected_hit = cells
         .iter()
@@ -487,6 +500,13 @@ mod tests {
         let r = chi2_test(&Chi2Config::default(), &UNIT, &s, pdf).unwrap();
         assert!(r.zero_expected_hit.is_none() && r.passed, "{r}");
         assert!((r.pdf_integral - 1.0).abs() < 1e-3, "{r}");
+        // Sibling: two samples in that cell's middle, where the pdf is 0, stay a hit
+        // (refined, the sliver's small E would have been pooled away).
+        let mut t: Vec<[f64; 2]> = s.iter().copied().filter(|p| p[0] < 10.0 / 21.0).collect();
+        t.extend([[10.5 / 21.0, 0.3], [10.5 / 21.0, 0.7]]);
+        let r = chi2_test(&Chi2Config::default(), &UNIT, &t, pdf).unwrap();
+        assert_eq!(r.zero_expected_hit.map(|c| c.ix), Some(10), "{r}");
+        assert!(!r.passed, "{r}");
     }
 
     #[test]

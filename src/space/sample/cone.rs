@@ -96,39 +96,40 @@ impl DirectionCone {
         })
     }
 
-    /// The narrowest cone about the direction `a` to a disk's centre (distance `d`; unit
-    /// normal `n`, radius `r`) that holds the disk. A rim point at `t = a·(p − c)/r ∈
-    /// [−ρ, ρ]`, `ρ = √(1 − (a·n)²)`, is seen at `cos θ = (d + r t)/√(d² + r² + 2 r d t)`,
-    /// which is least at `t = max(−ρ, −r/d)` (its derivative has the sign of `r + d t`).
-    /// There `1 − cos θ_max` is `r² (a·n)² / (S (S + d − r ρ))` with `S² = d² + r² − 2 r d ρ`
-    /// (at `t = −ρ`), or the bounding sphere's `(r/d)² / (1 + cos θ_max)` (at `t = −r/d`:
-    /// that rim point is on the sphere's tangent cone). The cap holds the whole disk, not
-    /// only its rim: its complement is a connected cap about `−a`, a direction off the
-    /// side of the disk's plane that the disk is on, and it meets no rim point. Exact
-    /// (every direction hits) from points on the disk's axis. `None` from the disk's plane
-    /// (it subtends no solid angle there) or a degenerate input.
+    /// The narrowest cone about the direction `a` to a disk's centre that holds the disk
+    /// (derived here): the widest rim point is the one nearest `origin`'s foot on the
+    /// disk's plane, or the bounding sphere's tangent point when that foot is off the disk.
+    /// Exact from the disk's axis; `None` within `OUTSIDE_MARGIN · r` of its plane.
     pub fn of_disk(origin: DVec3, center: DVec3, normal: DVec3, radius: f64) -> Option<Self> {
         let to_center = center - origin;
-        let d = to_center.length();
-        let a = to_center / d;
-        let an = a.dot(normal);
-        if !(d > 0.0 && an.abs() > 1e-9 && radius > 0.0 && d.is_finite()) {
+        let d2 = to_center.length_squared();
+        let d = d2.sqrt();
+        // Height over the plane and the foot's distance from the centre, each direct.
+        let h = to_center.dot(normal);
+        let q = to_center.cross(normal).length();
+        let near_plane = h.abs() <= OUTSIDE_MARGIN * radius;
+        if near_plane || !(radius > 0.0 && d2.is_finite()) {
             return None;
         }
-        let rho = (1.0 - an * an).max(0.0).sqrt();
-        let r_over_d = radius / d;
-        let one_minus_cos_max = if rho >= r_over_d {
-            let sin2 = r_over_d * r_over_d;
+        let one_minus_cos_max = if q >= radius {
+            // The rim point on the sphere's tangent cone: sin θ_max = r/d.
+            let sin2 = radius * radius / d2;
             sin2 / (1.0 + (1.0 - sin2).sqrt())
         } else {
-            let near = d - radius * rho;
-            let s = (d * d + radius * radius - 2.0 * radius * d * rho).sqrt();
-            radius * radius * an * an / (s * (s + near))
+            // The rim point y nearest the foot: |y − o| = s, a·(y − o) = near, cos θ = near/s.
+            let s = h.hypot(q - radius);
+            let near = (h * h + q * (q - radius)) / d;
+            if near > 0.0 {
+                // s − near = (s² − near²)/(s + near) = r² h²/(d² (s + near)).
+                radius * radius * h * h / (d2 * s * (s + near))
+            } else {
+                (s - near) / s
+            }
         };
         // A relative 1e-12 so that rim directions, rounded, stay inside.
         let one_minus_cos_max = (one_minus_cos_max * (1.0 + 1e-12)).min(2.0);
-        one_minus_cos_max.is_finite().then(|| Self {
-            frame: Frame::from_normal(a),
+        (one_minus_cos_max > 0.0).then(|| Self {
+            frame: Frame::from_normal(to_center / d),
             one_minus_cos_max,
         })
     }
@@ -207,7 +208,7 @@ mod tests {
             let radius = 0.05 + 2.0 * g(0.309);
             let origin = 3.0 * (DVec3::new(g(0.577), g(0.707), g(0.866)) - 0.5);
             let Some(cone) = DirectionCone::of_disk(origin, center, normal, radius) else {
-                assert!((center - origin).normalize().dot(normal).abs() < 1e-9);
+                assert!((center - origin).dot(normal).abs() <= OUTSIDE_MARGIN * radius);
                 continue;
             };
             let f = Frame::from_normal(normal);
@@ -244,5 +245,55 @@ mod tests {
         let exact = 1.0 - d / (d * d + r * r).sqrt();
         assert!((on_axis.unwrap().one_minus_cos_max() / exact - 1.0).abs() < 1e-9);
         assert!(DirectionCone::of_disk(DVec3::X, DVec3::ZERO, DVec3::Z, 1.0).is_none());
+    }
+
+    /// Where the closed form could cancel: just above the disk's interior (down to
+    /// `2 · OUTSIDE_MARGIN · r`; nearer, `None`) and just off its axis. Against the widest
+    /// rim point (the one nearest the origin's foot on the plane), measured directly: the
+    /// cone holds it and every one of 4096 rim points, and exceeds it by at most 1e-9.
+    #[test]
+    fn a_disk_cone_is_exact_near_the_plane_and_the_axis() {
+        let (center, normal, radius) = (DVec3::new(0.3, -0.2, 0.5), DVec3::new(0.0, 0.6, 0.8), 0.7);
+        let f = Frame::from_normal(normal);
+        let mut origins = Vec::new();
+        for h in [1e-3, 1e-5, 2.0 * OUTSIDE_MARGIN, -1e-4] {
+            for q in [0.0, 0.3, 0.9, 0.99] {
+                origins.push((h * radius, q * radius));
+            }
+        }
+        for h in [0.1, 1.0, 3.0] {
+            for q in [1e-10, 1e-8, 1e-6] {
+                origins.push((h, q * radius));
+            }
+        }
+        for (h, q) in origins {
+            let foot = center + q * f.s;
+            let origin = foot + h * normal;
+            let cone = DirectionCone::of_disk(origin, center, normal, radius)
+                .unwrap_or_else(|| panic!("h {h} q {q}"));
+            let nearest = if q > 0.0 {
+                center + radius * f.s
+            } else {
+                center + radius * f.t
+            };
+            let w = (nearest - origin).normalize();
+            let widest = 0.5 * (w - cone.axis()).length_squared();
+            let omc = cone.one_minus_cos_max();
+            assert!(
+                omc >= widest && omc <= widest * (1.0 + 1e-9),
+                "h {h} q {q}: {omc} vs {widest}"
+            );
+            for k in 0..4096 {
+                let (s, c) = (2.0 * PI * k as f64 / 4096.0).sin_cos();
+                let p = center + radius * (c * f.s + s * f.t);
+                assert!(
+                    cone.pdf(&(p - origin).normalize()) > 0.0,
+                    "h {h} q {q} k {k}"
+                );
+            }
+        }
+        // Nearer the plane than OUTSIDE_MARGIN · r: no cone (a point on the disk, rounded).
+        let on = center + 0.4 * f.s + 0.5 * OUTSIDE_MARGIN * radius * normal;
+        assert!(DirectionCone::of_disk(on, center, normal, radius).is_none());
     }
 }
