@@ -15,7 +15,9 @@ use furnace::components::{
 };
 use furnace::estimators::BySolidAngle;
 use furnace::scene::bsdf::{Bsdf, BsdfSample, Transport};
-use furnace::scene::shape::{Disk, Orientation, Shape, ShapePoint, Sphere};
+use furnace::scene::shape::{
+    Disk, Orientation, Parallelogram, Shape, ShapePoint, Sphere, Triangle,
+};
 use furnace::space::sample::{Sampled, UniformDisk, Warp};
 use furnace::space::Measure;
 use glam::{DVec2, DVec3};

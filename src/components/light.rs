@@ -108,8 +108,9 @@ impl<S: LightSampling + ?Sized> LightWarp<'_, S> {
 /// Checks of light sampling from a point under construction. Defaults as for
 /// [`super::SamplerCheck`]: 200 000 samples at α = 1e-4, seed `0x11647`, 10 000 draws
 /// for pdf consistency (relative 1e-9); normalisation to 1e-6 (a 16-point rule on 8
-/// panels per axis of each of the four triangles of the shape's area parameterisation,
-/// Duffy's map from the centre, which follows the disk's concentric map).
+/// panels per axis, refined to 1 % of the tolerance, over each of the four triangles of
+/// the shape's area parameterisation: Duffy's map, which follows the disk's concentric
+/// map).
 pub struct LightCheck<'a> {
     shape: &'a dyn Shape,
     from: DVec3,
@@ -159,7 +160,8 @@ impl<'a> LightCheck<'a> {
     }
 
     /// A cap about the shape as seen from `from`: its bounding cone, or the cap of a
-    /// 33 × 33 grid of its area samples widened by 10 %.
+    /// 33 × 33 grid of its area samples widened by 10 %, up to the whole sphere (from near
+    /// a plane the directions span more than a hemisphere about their mean).
     fn domain(&self) -> Result<Domain, ComponentError> {
         if let Some(cone) = self.shape.bounding_cone(self.from) {
             return Ok(Domain::cone(cone.axis(), cone.one_minus_cos_max()));
@@ -185,7 +187,7 @@ impl<'a> LightCheck<'a> {
             });
         }
         let omc = dirs.iter().map(|d| 1.0 - d.dot(axis)).fold(0.0, f64::max);
-        Ok(Domain::cone(axis, (1.1 * omc).min(1.0)))
+        Ok(Domain::cone(axis, (1.1 * omc).min(2.0)))
     }
 
     /// `∫ p_σ dσ` and over what: `∫ p_σ(y) |cos θ_y| / |x − y|² dA(y)` in the shape's area
@@ -202,7 +204,7 @@ impl<'a> LightCheck<'a> {
             shape: self.shape,
             from: self.from,
         };
-        let rule = Rule::new(16, 8);
+        let rule = Rule::new(8, 8);
         let grid =
             (0..=32).flat_map(|i| (0..=32).map(move |j| DVec2::new(i as f64, j as f64) / 32.0));
         let sees_all = grid
@@ -220,13 +222,16 @@ impl<'a> LightCheck<'a> {
             );
         }
         let area_pdf = self.shape.pdf_area();
-        let integral = rule.integrate_unit_square_by_triangles(|q| {
+        // The quadrature's own error at a hundredth of what the check tolerates.
+        let tol = 0.01 * self.normalisation_tolerance;
+        let integrand = |q: [f64; 2]| {
             let y = self.shape.sample_area(DVec2::new(q[0], q[1]));
             let d = y.point - self.from;
             let d2 = d.length_squared();
             let cos = y.normal.dot(d).abs() / d2.sqrt();
             sampling.pdf(self.shape, self.from, y.point, y.normal) * cos / (d2 * area_pdf)
-        });
+        };
+        let integral = rule.integrate_unit_square_by_triangles(integrand, tol);
         (integral, "the shape, by its area parameterisation")
     }
 

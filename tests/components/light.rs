@@ -183,3 +183,60 @@ fn a_disk_from_inside_its_bounding_sphere_is_sampled_in_its_cone() {
         "{slightly}"
     );
 }
+
+#[test]
+fn planar_lights_seen_from_near_their_plane_pass_by_solid_angle() {
+    // The spherical triangle and rectangle from 0.05 and 0.001 below their plane, over the
+    // interior and near a corner or an edge: `cos θ/d²` peaks there (1/d² up to 10⁶),
+    // which the normalisation's quadrature follows adaptively (on the fixed grid it had
+    // been off by up to 13 %), and the directions span more than a hemisphere about the
+    // mean direction, which the cap now allows (it stopped at a hemisphere, and 11–17 %
+    // of the samples fell outside it). Sibling: the density × (1 + 1e-5) fails the
+    // normalisation from the nearest point.
+    let tri = Triangle::new(
+        DVec3::new(0.0, 0.0, 1.0),
+        DVec3::new(1.0, 0.0, 1.0),
+        DVec3::new(0.2, 0.9, 1.0),
+    )
+    .unwrap();
+    let par = Parallelogram::new(
+        DVec3::new(-0.5, -0.5, 1.0),
+        DVec3::new(1.0, 0.0, 0.0),
+        DVec3::new(0.3, 1.0, 0.0),
+    )
+    .unwrap();
+    let cases: [(&dyn Shape, [f64; 2]); 4] = [
+        (&tri, [0.4, 0.3]),
+        (&tri, [0.01, 0.01]),
+        (&par, [0.0, 0.0]),
+        (&par, [0.49, 0.0]),
+    ];
+    for (shape, [x, y]) in cases {
+        for gap in [0.05, 0.001] {
+            let from = DVec3::new(x, y, 1.0 - gap);
+            let report = LightCheck::new(shape, from)
+                .samples(200_000)
+                .seed(5)
+                .pictures(pictures())
+                .check(&BySolidAngle)
+                .unwrap();
+            for kind in [
+                CheckKind::ChiSquare,
+                CheckKind::Normalisation,
+                CheckKind::PdfConsistency,
+            ] {
+                assert_eq!(report.verdict_of(kind), Verdict::Pass, "{report}");
+            }
+        }
+    }
+    let slightly = LightCheck::new(&tri, DVec3::new(0.01, 0.01, 0.999))
+        .samples(200_000)
+        .seed(5)
+        .check(&ScaledSolidAngle(1.0 + 1e-5))
+        .unwrap();
+    assert_eq!(
+        slightly.verdict_of(CheckKind::Normalisation),
+        Verdict::Fail,
+        "{slightly}"
+    );
+}
