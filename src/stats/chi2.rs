@@ -160,8 +160,19 @@ fn integrate(
     y: [f64; 2],
     s: usize,
 ) -> Result<f64, Chi2Error> {
+    integrate_cut(pdf, x, y, s).map(|(integral, _)| integral)
+}
+
+/// [`integrate`], and whether the cell is cut by the support's boundary (the pdf is 0 at
+/// some of its nodes and positive at others).
+fn integrate_cut(
+    pdf: &impl Fn([f64; 2]) -> f64,
+    x: [f64; 2],
+    y: [f64; 2],
+    s: usize,
+) -> Result<(f64, bool), Chi2Error> {
     let (hx, hy) = ((x[1] - x[0]) / s as f64, (y[1] - y[0]) / s as f64);
-    let mut sum = 0.0;
+    let (mut sum, mut zeros) = (0.0, 0usize);
     for i in 0..s {
         for j in 0..s {
             for gx in GL2 {
@@ -176,11 +187,12 @@ fn integrate(
                         });
                     }
                     sum += v;
+                    zeros += usize::from(v == 0.0);
                 }
             }
         }
     }
-    Ok(sum * 0.25 * hx * hy)
+    Ok((sum * 0.25 * hx * hy, zeros > 0 && zeros < 4 * s * s))
 }
 
 /// Sub-cells per axis of each level of [`integrate_around`], and its levels.
@@ -266,7 +278,14 @@ pub fn chi2_test(
                 domain.y[0] + wy * iy as f64 / ry as f64,
                 domain.y[0] + wy * (iy + 1) as f64 / ry as f64,
             ];
-            let integral = integrate(&pdf, x, y, config.sub_cells)?;
+            // A cell cut by the support's boundary again `CUT` times finer per axis: the
+            // rule resolves a discontinuity only to the sub-cells' width, and at the apex
+            // of polar coordinates a cut cell's share of the support can be a sliver.
+            const CUT: usize = 8;
+            let (mut integral, cut) = integrate_cut(&pdf, x, y, config.sub_cells)?;
+            if cut {
+                integral = integrate(&pdf, x, y, config.sub_cells * CUT)?;
+            }
             pdf_integral += integral;
             cells.push(Chi2Cell {
                 ix,
@@ -547,6 +566,30 @@ mod tests {
         let r = chi2_test(&Chi2Config::default(), &UNIT, &t, pdf).unwrap();
         assert_eq!(r.zero_expected_hit.map(|c| c.ix), Some(10), "{r}");
         assert!(!r.passed, "{r}");
+    }
+
+    /// A pdf that is a disk's indicator: the cells its outline cuts are integrated 8 times
+    /// finer, so that `∫ pdf` over the histogram is 1 to 1e-4 (the cells' 2×2 rule on
+    /// 8 × 8 sub-cells alone resolves the outline to a sub-cell's width).
+    #[test]
+    fn cells_cut_by_the_support_are_integrated_finer() {
+        let (c, r2) = (0.5, 0.3f64 * 0.3);
+        let area = std::f64::consts::PI * r2;
+        let pdf = |p: [f64; 2]| {
+            let (dx, dy) = (p[0] - c, p[1] - c);
+            if dx * dx + dy * dy < r2 {
+                1.0 / area
+            } else {
+                0.0
+            }
+        };
+        let s: Vec<[f64; 2]> = uniform(200_000, 8)
+            .into_iter()
+            .filter(|p| pdf(*p) > 0.0)
+            .collect();
+        let r = chi2_test(&Chi2Config::default(), &UNIT, &s, pdf).unwrap();
+        assert!(r.passed, "{r}");
+        assert!((r.pdf_integral - 1.0).abs() < 1e-4, "{r}");
     }
 
     #[test]
