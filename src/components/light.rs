@@ -107,10 +107,10 @@ impl<S: LightSampling + ?Sized> LightWarp<'_, S> {
 
 /// Checks of light sampling from a point under construction. Defaults as for
 /// [`super::SamplerCheck`]: 200 000 samples at α = 1e-4, seed `0x11647`, 10 000 draws
-/// for pdf consistency (relative 1e-9); normalisation to 1e-6 (a 16-point rule on 8
+/// for pdf consistency (relative 1e-9); normalisation to 1e-6 (an 8-point rule on 8
 /// panels per axis, refined to 1 % of the tolerance, over each of the four triangles of
 /// the shape's area parameterisation: Duffy's map, which follows the disk's concentric
-/// map).
+/// map; inconclusive where its error estimate stays above the tolerance).
 pub struct LightCheck<'a> {
     shape: &'a dyn Shape,
     from: DVec3,
@@ -183,7 +183,7 @@ impl<'a> LightCheck<'a> {
             return Err(ComponentError::OutOfRange {
                 field: "from",
                 value: format!("{}", self.from),
-                allowed: "a point that sees the shape within a hemisphere",
+                allowed: "a point from which the directions to the shape have a mean direction",
             });
         }
         let omc = dirs.iter().map(|d| 1.0 - d.dot(axis)).fold(0.0, f64::max);
@@ -198,13 +198,13 @@ impl<'a> LightCheck<'a> {
         &self,
         sampling: &S,
         domain: &Domain,
-    ) -> (f64, &'static str) {
+    ) -> (f64, f64, &'static str) {
         let warp = LightWarp {
             sampling,
             shape: self.shape,
             from: self.from,
         };
-        let rule = Rule::new(8, 8);
+        let rule = Rule::new(16, 8);
         let grid =
             (0..=32).flat_map(|i| (0..=32).map(move |j| DVec2::new(i as f64, j as f64) / 32.0));
         let sees_all = grid
@@ -218,6 +218,7 @@ impl<'a> LightCheck<'a> {
             let s = domain.support();
             return (
                 rule.integrate_2d(s.x, s.y, |q| pdf_in_q(&warp, domain, q)),
+                0.0,
                 "the cap about the shape, by direction",
             );
         }
@@ -231,8 +232,8 @@ impl<'a> LightCheck<'a> {
             let cos = y.normal.dot(d).abs() / d2.sqrt();
             sampling.pdf(self.shape, self.from, y.point, y.normal) * cos / (d2 * area_pdf)
         };
-        let integral = rule.integrate_unit_square_by_triangles(integrand, tol);
-        (integral, "the shape, by its area parameterisation")
+        let (integral, error) = Rule::new(8, 8).integrate_unit_square_by_triangles(integrand, tol);
+        (integral, error, "the shape, by its area parameterisation")
     }
 
     /// Runs the three checks on `sampling`.
@@ -280,8 +281,15 @@ impl<'a> LightCheck<'a> {
             self.alpha,
         );
         let chi2 = chi_square_check(&cases, self.alpha, 1);
-        let (integral, over) = self.integral(sampling, &domain);
-        let mut normalisation = normalisation_check(integral, self.normalisation_tolerance, over);
+        let (integral, error, over) = self.integral(sampling, &domain);
+        let tolerance = self.normalisation_tolerance;
+        let mut normalisation = normalisation_check(integral, tolerance, over);
+        if error > tolerance && (integral - 1.0).abs() <= tolerance + error {
+            normalisation.verdict = Verdict::Inconclusive;
+            normalisation.detail.push_str(&format!(
+                "; but the quadrature's own error estimate, {error:.1e}, exceeds the tolerance (a peak of cos θ/d² it did not resolve): check from farther from the shape"
+            ));
+        }
         if hidden > 0 && normalisation.verdict == Verdict::Fail {
             normalisation.verdict = Verdict::Inconclusive;
             normalisation.detail.push_str(

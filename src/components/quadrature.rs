@@ -57,17 +57,18 @@ impl Rule {
         sum
     }
 
-    /// `∫∫ f` over `[x₀, x₁] × [y₀, y₁]` adaptively: starting from the rule's panels, the
-    /// panel whose four quarters differ most from it is bisected per axis, until the
-    /// differences sum to at most `tol` or `MAX_PANELS` panels are refined (a peaked
-    /// integrand, `cos θ/d²` over a light seen from near, is followed to its peak).
+    /// `∫∫ f` over `[x₀, x₁] × [y₀, y₁]` adaptively, with its error estimate: starting from
+    /// the rule's panels, the panel whose four quarters differ most from it is bisected per
+    /// axis, until the differences sum to at most `tol` or `MAX_PANELS` panels are refined
+    /// (a peaked integrand, `cos θ/d²` over a light seen from near, is followed to its
+    /// peak); the estimate is that sum, which may then exceed `tol`.
     pub(crate) fn integrate_2d_adaptive(
         &self,
         x: [f64; 2],
         y: [f64; 2],
         f: impl Fn([f64; 2]) -> f64,
         tol: f64,
-    ) -> f64 {
+    ) -> (f64, f64) {
         const MAX_PANELS: usize = 4096;
         let (hx, hy) = (
             (x[1] - x[0]) / self.panels as f64,
@@ -99,7 +100,7 @@ impl Rule {
                 heap.push(p);
             }
         }
-        sum
+        (sum, error)
     }
 
     /// A panel with the rule on its quarters (`value`) and their difference from the rule
@@ -148,7 +149,7 @@ impl Rule {
         &self,
         f: impl Fn([f64; 2]) -> f64,
         tol: f64,
-    ) -> f64 {
+    ) -> (f64, f64) {
         const CORNERS: [[f64; 2]; 5] = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.0, 0.0]];
         let c = [0.5, 0.5];
         CORNERS
@@ -165,7 +166,7 @@ impl Rule {
                 };
                 self.integrate_2d_adaptive([0.0, 1.0], [0.0, 1.0], g, 0.25 * tol)
             })
-            .sum()
+            .fold((0.0, 0.0), |(v, e), (dv, de)| (v + dv, e + de))
     }
 
     /// `∫_{S²} f dσ` as the sum of the two hemispheres, each in `(cos θ, φ)`.
@@ -239,8 +240,11 @@ mod tests {
         let h: f64 = 0.01;
         let f = |q: [f64; 2]| h / (q[0] * q[0] + q[1] * q[1] + h * h).powf(1.5);
         let exact = 4.0 * (0.25 / (0.25 + h * h)).asin();
-        let adaptive = r.integrate_2d_adaptive([-0.5, 0.5], [-0.5, 0.5], f, 1e-10);
-        assert!((adaptive - exact).abs() < 1e-9, "{adaptive} vs {exact}");
+        let (adaptive, error) = r.integrate_2d_adaptive([-0.5, 0.5], [-0.5, 0.5], f, 1e-10);
+        assert!(
+            (adaptive - exact).abs() < 1e-9 && error <= 1e-10,
+            "{adaptive} vs {exact}"
+        );
         let fixed = r.integrate_2d([-0.5, 0.5], [-0.5, 0.5], f);
         assert!((fixed - exact).abs() > 1e-6, "{fixed} vs {exact}");
     }
@@ -251,11 +255,13 @@ mod tests {
     #[test]
     fn triangles_tile_the_square_and_follow_the_diagonal_kinks() {
         let r = Rule::new(16, 8);
-        assert!((r.integrate_unit_square_by_triangles(|_| 1.0, 1e-12) - 1.0).abs() < 1e-14);
-        let xy = r.integrate_unit_square_by_triangles(|u| u[0] * u[1], 1e-12);
+        assert!((r.integrate_unit_square_by_triangles(|_| 1.0, 1e-12).0 - 1.0).abs() < 1e-14);
+        let xy = r
+            .integrate_unit_square_by_triangles(|u| u[0] * u[1], 1e-12)
+            .0;
         assert!((xy - 0.25).abs() < 1e-14);
         let radius = |u: [f64; 2]| (u[0] - 0.5).abs().max((u[1] - 0.5).abs());
-        let by_triangles = r.integrate_unit_square_by_triangles(radius, 1e-12);
+        let by_triangles = r.integrate_unit_square_by_triangles(radius, 1e-12).0;
         assert!((by_triangles - 1.0 / 3.0).abs() < 1e-14, "{by_triangles}");
         let on_grid = r.integrate_2d([0.0, 1.0], [0.0, 1.0], radius);
         assert!((on_grid - 1.0 / 3.0).abs() > 1e-8, "{on_grid}");

@@ -160,21 +160,21 @@ fn integrate(
     y: [f64; 2],
     s: usize,
 ) -> Result<f64, Chi2Error> {
-    integrate_cut(pdf, x, y, s).map(|(integral, _)| integral)
+    integrate_cut(pdf, x, y, [s, s]).map(|(integral, _)| integral)
 }
 
-/// [`integrate`], and whether the cell is cut by the support's boundary (the pdf is 0 at
-/// some of its nodes and positive at others).
+/// [`integrate`] on `s[0] × s[1]` sub-cells, and whether the cell is cut by the support's
+/// boundary (the pdf is 0 at some of its nodes and positive at others).
 fn integrate_cut(
     pdf: &impl Fn([f64; 2]) -> f64,
     x: [f64; 2],
     y: [f64; 2],
-    s: usize,
+    s: [usize; 2],
 ) -> Result<(f64, bool), Chi2Error> {
-    let (hx, hy) = ((x[1] - x[0]) / s as f64, (y[1] - y[0]) / s as f64);
+    let (hx, hy) = ((x[1] - x[0]) / s[0] as f64, (y[1] - y[0]) / s[1] as f64);
     let (mut sum, mut zeros) = (0.0, 0usize);
-    for i in 0..s {
-        for j in 0..s {
+    for i in 0..s[0] {
+        for j in 0..s[1] {
             for gx in GL2 {
                 for gy in GL2 {
                     let p = [x[0] + (i as f64 + gx) * hx, y[0] + (j as f64 + gy) * hy];
@@ -192,45 +192,7 @@ fn integrate_cut(
             }
         }
     }
-    Ok((sum * 0.25 * hx * hy, zeros > 0 && zeros < 4 * s * s))
-}
-
-/// Sub-cells per axis of each level of [`integrate_around`], and its levels.
-const AROUND: usize = 16;
-const AROUND_LEVELS: usize = 4;
-
-/// `∫ pdf` over a cell that holds `samples` (where the pdf is positive) but whose
-/// quadrature nodes all missed the support: [`integrate`] on `AROUND × AROUND` sub-cells,
-/// recursing into each sub-cell that holds one of the samples and still integrates to 0,
-/// to `AROUND_LEVELS` levels (a sliver of support down to `16⁻⁴` of the cell's width).
-fn integrate_around(
-    pdf: &impl Fn([f64; 2]) -> f64,
-    x: [f64; 2],
-    y: [f64; 2],
-    samples: &[[f64; 2]],
-    level: usize,
-) -> Result<f64, Chi2Error> {
-    let (hx, hy) = ((x[1] - x[0]) / AROUND as f64, (y[1] - y[0]) / AROUND as f64);
-    let mut sum = 0.0;
-    for i in 0..AROUND {
-        for j in 0..AROUND {
-            let sx = [x[0] + i as f64 * hx, x[0] + (i + 1) as f64 * hx];
-            let sy = [y[0] + j as f64 * hy, y[0] + (j + 1) as f64 * hy];
-            let mut part = integrate(pdf, sx, sy, 1)?;
-            if part == 0.0 && level + 1 < AROUND_LEVELS {
-                let inside: Vec<[f64; 2]> = samples
-                    .iter()
-                    .copied()
-                    .filter(|p| p[0] >= sx[0] && p[0] <= sx[1] && p[1] >= sy[0] && p[1] <= sy[1])
-                    .collect();
-                if !inside.is_empty() {
-                    part = integrate_around(pdf, sx, sy, &inside, level + 1)?;
-                }
-            }
-            sum += part;
-        }
-    }
-    Ok(sum)
+    Ok((sum * 0.25 * hx * hy, zeros > 0 && zeros < 4 * s[0] * s[1]))
 }
 
 /// Pearson chi-square test that `samples` are distributed with density `pdf` (w.r.t.
@@ -282,7 +244,8 @@ pub fn chi2_test(
             // rule resolves a discontinuity only to the sub-cells' width, and at the apex
             // of polar coordinates a cut cell's share of the support can be a sliver.
             const CUT: usize = 8;
-            let (mut integral, cut) = integrate_cut(&pdf, x, y, config.sub_cells)?;
+            let s = config.sub_cells;
+            let (mut integral, cut) = integrate_cut(&pdf, x, y, [s, s])?;
             if cut {
                 integral = integrate(&pdf, x, y, config.sub_cells * CUT)?;
             }
@@ -298,29 +261,37 @@ pub fn chi2_test(
         }
     }
     // A cell whose quadrature nodes all miss the support (a sliver of it past the cell's
-    // edge, or at the apex of polar coordinates) has `E = 0` though samples land there:
-    // if the pdf is positive at each of them, the first `REFINED` such cells are
-    // integrated again around their samples ([`integrate_around`]); a sample where the
-    // pdf is 0 keeps its cell a hit.
+    // edge, or at the apex of polar coordinates, thin along one axis) has `E = 0` though
+    // samples land there: if the pdf is positive at each of them, the first `REFINED`
+    // such cells are integrated `REFINE` times finer per axis, then, if still 0, `THIN`
+    // times finer along each axis in turn (the larger), the samples choosing the cell,
+    // not the nodes; a sample where the pdf is 0 keeps its cell a hit, as does a sliver
+    // finer still.
+    const REFINE: usize = 16;
+    const THIN: usize = 1024;
     const REFINED: usize = 64;
     let suspects: Vec<usize> = (0..cells.len())
         .filter(|&i| cells[i].expected == 0.0 && cells[i].observed > 0.0)
         .take(REFINED)
         .collect();
     if !suspects.is_empty() {
-        let mut held: Vec<Vec<[f64; 2]>> = vec![Vec::new(); cells.len()];
         let mut pdf_zero_at_a_sample = vec![false; cells.len()];
         for p in samples.iter().filter(|p| in_domain(p)) {
             let i = cell_of(p);
             if cells[i].expected == 0.0 {
                 let v = pdf(*p);
                 pdf_zero_at_a_sample[i] |= v <= 0.0 || v.is_nan();
-                held[i].push(*p);
             }
         }
         for i in suspects.into_iter().filter(|&i| !pdf_zero_at_a_sample[i]) {
             let c = &mut cells[i];
-            let integral = integrate_around(&pdf, c.x, c.y, &held[i], 0)?;
+            let s = config.sub_cells;
+            let mut integral = integrate(&pdf, c.x, c.y, s * REFINE)?;
+            if integral == 0.0 {
+                let along_x = integrate_cut(&pdf, c.x, c.y, [s * THIN, 2])?.0;
+                let along_y = integrate_cut(&pdf, c.x, c.y, [2, s * THIN])?.0;
+                integral = along_x.max(along_y);
+            }
             pdf_integral += integral;
             c.expected = n * integral;
         }
@@ -543,8 +514,8 @@ mod tests {
     }
 
     /// A support that ends 1 % of a cell past a cell edge, nearer than any of the cell's
-    /// quadrature nodes: the samples in that sliver are counted against the integral around
-    /// them, not as samples where the pdf is 0 (which `zero_pdf_cell_hit_fails_and_is_named`
+    /// quadrature nodes: the samples in that sliver are counted against the cell's finer
+    /// integral, not as samples where the pdf is 0 (which `zero_pdf_cell_hit_fails_and_is_named`
     /// still catches).
     #[test]
     fn a_sliver_of_support_past_a_cell_edge_is_integrated_finer() {

@@ -191,8 +191,9 @@ fn planar_lights_seen_from_near_their_plane_pass_by_solid_angle() {
     // which the normalisation's quadrature follows adaptively (on the fixed grid it had
     // been off by up to 13 %), and the directions span more than a hemisphere about the
     // mean direction, which the cap now allows (it stopped at a hemisphere, and 11–17 %
-    // of the samples fell outside it). Sibling: the density × (1 + 1e-5) fails the
-    // normalisation from the nearest point.
+    // of the samples fell outside it). Siblings: the density × 0.9 fails the chi-square
+    // from 0.05 below the parallelogram, × (1 + 1e-5) the normalisation from 0.001 below
+    // the triangle's corner.
     let tri = Triangle::new(
         DVec3::new(0.0, 0.0, 1.0),
         DVec3::new(1.0, 0.0, 1.0),
@@ -220,15 +221,32 @@ fn planar_lights_seen_from_near_their_plane_pass_by_solid_angle() {
                 .pictures(pictures())
                 .check(&BySolidAngle)
                 .unwrap();
-            for kind in [
-                CheckKind::ChiSquare,
-                CheckKind::Normalisation,
-                CheckKind::PdfConsistency,
-            ] {
+            for kind in [CheckKind::ChiSquare, CheckKind::PdfConsistency] {
                 assert_eq!(report.verdict_of(kind), Verdict::Pass, "{report}");
             }
+            // From 0.001 below the triangle's corner the adaptive rule runs out of panels
+            // before its error estimate is below the tolerance (the triangle's √ map
+            // squeezes the peak against an edge): inconclusive, saying so, not a pass.
+            let expected = if gap == 0.001 && x == 0.01 {
+                Verdict::Inconclusive
+            } else {
+                Verdict::Pass
+            };
+            assert_eq!(
+                report.verdict_of(CheckKind::Normalisation),
+                expected,
+                "{report}"
+            );
         }
     }
+    let near = DVec3::new(0.0, 0.0, 0.95);
+    let scaled = LightCheck::new(&par, near)
+        .samples(200_000)
+        .seed(5)
+        .pictures(pictures())
+        .check(&ScaledSolidAngle(0.9))
+        .unwrap();
+    assert_failed_with_picture(&scaled, CheckKind::ChiSquare);
     let slightly = LightCheck::new(&tri, DVec3::new(0.01, 0.01, 0.999))
         .samples(200_000)
         .seed(5)
