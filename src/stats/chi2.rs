@@ -561,6 +561,11 @@ mod tests {
         let r = chi2_test(&Chi2Config::default(), &UNIT, &s, pdf).unwrap();
         assert!(r.passed, "{r}");
         assert!((r.pdf_integral - 1.0).abs() < 1e-4, "{r}");
+        // Sibling: samples from a disk of radius 0.29 against the same pdf are rejected.
+        let near = |p: &[f64; 2]| (p[0] - c).powi(2) + (p[1] - c).powi(2) < 0.29 * 0.29;
+        let t: Vec<[f64; 2]> = uniform(200_000, 9).into_iter().filter(near).collect();
+        let r = chi2_test(&Chi2Config::default(), &UNIT, &t, pdf).unwrap();
+        assert!(!r.passed && r.p_value < 1e-4, "{r}");
     }
 
     #[test]
