@@ -263,10 +263,10 @@ pub fn chi2_test(
     // A cell whose quadrature nodes all miss the support (a sliver of it past the cell's
     // edge, or at the apex of polar coordinates, thin along one axis) has `E = 0` though
     // samples land there: if the pdf is positive at each of them, the first `REFINED`
-    // such cells are integrated `REFINE` times finer per axis, then, if still 0, `THIN`
-    // times finer along each axis in turn (the larger), the samples choosing the cell,
-    // not the nodes; a sample where the pdf is 0 keeps its cell a hit, as does a sliver
-    // finer still.
+    // such cells are integrated `REFINE` times finer per axis, then, if still 0, on
+    // sub-cells `THIN` times finer along one axis and 2 across it, each axis in turn (the
+    // larger), the samples choosing the cell, not the nodes; a sample where the pdf is 0
+    // keeps its cell a hit, as does a sliver finer still.
     const REFINE: usize = 16;
     const THIN: usize = 1024;
     const REFINED: usize = 64;
