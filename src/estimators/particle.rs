@@ -14,7 +14,7 @@ use super::estimator::{Applicability, Estimator};
 use super::mis::Heuristic;
 use super::rules::{Exact, Rules};
 use super::splats::Splats;
-use super::walk::{NextEvent, Walk};
+use super::walk::{uniform_pair, NextEvent, Walk};
 use super::Diagnostic;
 use crate::scene::bsdf::Transport;
 use crate::scene::emitter::DeltaKind;
@@ -118,17 +118,17 @@ impl ParticleTracer {
         }
     }
 
-    /// Connects the light vertex of a particle to the sensor (bounce 0).
+    /// Connects the light vertex of a particle to the sensor (bounce 0) with the
+    /// connection's numbers `u`.
     fn connect_origin(
         &self,
         rules: &impl Rules,
         scene: &Scene,
         sensor: &dyn Sensor,
         origin: &ParticleOrigin,
-        rng: &mut Generator,
+        u: DVec2,
         out: &mut Splats,
     ) -> bool {
-        let u = connection_uniforms(sensor.connection_draws(), rng);
         match origin {
             ParticleOrigin::Surface { x, scale } => {
                 let connection = sensor.sample_connection(x.point, u);
@@ -175,17 +175,6 @@ impl ParticleTracer {
             }
             ParticleOrigin::Beam => false,
         }
-    }
-}
-
-/// The uniform numbers of a connection: none (any value) where the sensor reads none
-/// (`draws`, its [`Sensor::connection_draws`]).
-#[inline]
-fn connection_uniforms(draws: bool, rng: &mut Generator) -> DVec2 {
-    if draws {
-        DVec2::new(rng.random(), rng.random())
-    } else {
-        DVec2::ZERO
     }
 }
 
@@ -290,8 +279,10 @@ impl ParticleTracer {
         let connects = !matches!(walk.next_event, NextEvent::None) && !deltas.direction;
         let lands = !deltas.position && !deltas.direction;
         let draws = connects && sensor.connection_draws();
-        let mut connected =
-            connects && self.connect_origin(rules, scene, sensor, &p.origin, &mut r, out);
+        let mut connected = connects && {
+            let u = uniform_pair(draws, &mut r);
+            self.connect_origin(rules, scene, sensor, &p.origin, u, out)
+        };
         let beta0 = p.weight;
         let mut beta = beta0;
         let mut ray = p.ray;
@@ -333,7 +324,7 @@ impl ParticleTracer {
             // direction); a landing after one is BSDF sampling's alone.
             let connects_here = connects && !info.delta;
             if connects_here {
-                let u = connection_uniforms(draws, &mut r);
+                let u = uniform_pair(draws, &mut r);
                 let connection = sensor.sample_connection(x.point, u);
                 if let Some(c) = &connection {
                     let wn = frame.to_local(c.direction);

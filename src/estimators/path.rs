@@ -12,7 +12,7 @@ use super::lights::{
 use super::mis::Heuristic;
 use super::rules::{Exact, Rules};
 use super::splats::Splats;
-use super::walk::{NextEvent, Walk};
+use super::walk::{uniform_pair, NextEvent, Walk};
 use super::Diagnostic;
 use crate::scene::bsdf::Transport;
 use crate::scene::{Scene, SurfacePoint, VertexInfo};
@@ -412,17 +412,10 @@ impl PathTracer {
     ) {
         // The pairs the sensor reads, and no others.
         let (position, direction) = sensor.ray_draws();
-        let pair = |read: bool, r: &mut Generator| {
-            if read {
-                DVec2::new(r.random(), r.random())
-            } else {
-                DVec2::ZERO
-            }
-        };
         for j in 0..sensor.measurements() {
             let mut r = rng.for_path();
-            let u1 = pair(position, &mut r);
-            let u2 = pair(direction, &mut r);
+            let u1 = uniform_pair(position, &mut r);
+            let u2 = uniform_pair(direction, &mut r);
             if let Some(sr) = sensor.sample_ray(j, u1, u2) {
                 self.trace_by(rules, scene, sensor, sr, &mut r, out);
             }

@@ -16,6 +16,9 @@ use super::options::Skips;
 use super::roulette::{RussianRoulette, SurvivalRule};
 use super::rules::Rules;
 use crate::scene::Scene;
+use crate::Generator;
+use glam::DVec2;
+use rand::RngExt;
 use std::sync::Arc;
 
 /// Next-event estimation: none, always (the other strategy then skips what it counted),
@@ -200,3 +203,14 @@ macro_rules! walk_builders {
     };
 }
 pub(crate) use walk_builders;
+
+/// Two uniform numbers where the sampler they feed reads them (`read`), none where it does
+/// not (any value then: `0`), so that a stream's numbers go to what the sample varies in.
+#[inline]
+pub(crate) fn uniform_pair(read: bool, r: &mut Generator) -> DVec2 {
+    if read {
+        DVec2::new(r.random(), r.random())
+    } else {
+        DVec2::ZERO
+    }
+}
