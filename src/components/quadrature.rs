@@ -27,9 +27,14 @@ impl Rule {
 
     /// The nodes and weights of the composite rule on `[a, b]`.
     pub(crate) fn on(&self, a: f64, b: f64) -> Vec<(f64, f64)> {
-        let h = (b - a) / self.panels as f64;
-        let mut out = Vec::with_capacity(self.panels * self.pairs.len());
-        for k in 0..self.panels {
+        self.nodes(a, b, self.panels)
+    }
+
+    /// The nodes and weights of the rule on `panels` sub-intervals of `[a, b]`.
+    fn nodes(&self, a: f64, b: f64, panels: usize) -> Vec<(f64, f64)> {
+        let h = (b - a) / panels as f64;
+        let mut out = Vec::with_capacity(panels * self.pairs.len());
+        for k in 0..panels {
             let mid = a + (k as f64 + 0.5) * h;
             for &(x, w) in &self.pairs {
                 out.push((mid + 0.5 * h * x, 0.5 * h * w));
@@ -45,16 +50,7 @@ impl Rule {
         y: [f64; 2],
         f: impl Fn([f64; 2]) -> f64,
     ) -> f64 {
-        let (xs, ys) = (self.on(x[0], x[1]), self.on(y[0], y[1]));
-        let mut sum = 0.0;
-        for &(qx, wx) in &xs {
-            let mut row = 0.0;
-            for &(qy, wy) in &ys {
-                row += wy * f([qx, qy]);
-            }
-            sum += wx * row;
-        }
-        sum
+        tensor(&self.on(x[0], x[1]), &self.on(y[0], y[1]), &f)
     }
 
     /// `∫∫ f` over `[x₀, x₁] × [y₀, y₁]` adaptively, with its error estimate: starting from
@@ -125,21 +121,7 @@ impl Rule {
 
     /// The rule's nodes on one rectangle.
     fn panel(&self, f: &impl Fn([f64; 2]) -> f64, x: [f64; 2], y: [f64; 2]) -> f64 {
-        let (cx, rx, cy, ry) = (
-            0.5 * (x[0] + x[1]),
-            0.5 * (x[1] - x[0]),
-            0.5 * (y[0] + y[1]),
-            0.5 * (y[1] - y[0]),
-        );
-        let mut sum = 0.0;
-        for &(qx, wx) in &self.pairs {
-            let mut row = 0.0;
-            for &(qy, wy) in &self.pairs {
-                row += wy * f([cx + rx * qx, cy + ry * qy]);
-            }
-            sum += wx * row;
-        }
-        sum * rx * ry
+        tensor(&self.nodes(x[0], x[1], 1), &self.nodes(y[0], y[1], 1), f)
     }
 
     /// `∫∫ f` over the unit square as the four triangles its diagonals cut, each by Duffy's
@@ -180,6 +162,19 @@ impl Rule {
             f(w) + f(DVec3::new(w.x, w.y, -w.z))
         })
     }
+}
+
+/// `Σᵢ Σⱼ wᵢ wⱼ f(xᵢ, yⱼ)` over the tensor product of two lists of nodes and weights.
+fn tensor(xs: &[(f64, f64)], ys: &[(f64, f64)], f: &impl Fn([f64; 2]) -> f64) -> f64 {
+    let mut sum = 0.0;
+    for &(qx, wx) in xs {
+        let mut row = 0.0;
+        for &(qy, wy) in ys {
+            row += wy * f([qx, qy]);
+        }
+        sum += wx * row;
+    }
+    sum
 }
 
 type Rect = ([f64; 2], [f64; 2]);
