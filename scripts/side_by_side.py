@@ -30,7 +30,10 @@ the best furnace estimator of the row is marked. With --reps > 1 each figure is 
 median over the repetitions of the figure (ratios taken within a repetition).
 
 --roulette '{"on": {"start_depth": 3, "survival": "throughput"}}' runs furnace with that
-roulette instead of its default (e.g. the rule before the default changed).
+roulette instead of its default (e.g. the rule before the default changed);
+--roulette '{"on": {"survival": "efficient"}}' lets each job's pilot choose the threshold,
+and furnace's t(1e-3) then includes that pilot's CPU time (report.json
+`tuning_seconds`), which a job pays once.
 --sampler sobol puts `"sampler": "sobol"` on every furnace case (randomized quasi-Monte
 Carlo): furnace's t(1e-3) is then read off its convergence curve (see furnace_side_rqmc),
 not computed from a per-sample σ, which says nothing of an RQMC error.
@@ -178,6 +181,7 @@ def furnace_side_rqmc(binary, row, seed, roulette, tag):
                   "std_error": j["std_error"], "verdict": j["verdict"],
                   "rse": j["std_error"] / abs(exp), "t3": t, "t3_upper_bound": bound,
                   "slope": (j.get("convergence") or {}).get("slope"),
+                  "tuning_seconds": j.get("tuning_seconds"),
                   "z": (j["estimate"] - exp) / j["std_error"]}
     return out
 
@@ -208,6 +212,7 @@ def furnace_side(binary, row, seed, tmin, sampler, roulette, tag):
                   "samples": j["samples"], "estimate": j["estimate"],
                   "std_error": j["std_error"], "verdict": j["verdict"],
                   "z": (j["estimate"] - exp) / j["std_error"] if j["std_error"] else None,
+                  "tuning_seconds": j.get("tuning_seconds"),
                   "process_cpu_per_sample": cpu / total}
     return out
 
@@ -231,10 +236,12 @@ def t3(sigma, expected, rate):
 
 def furnace_t3(f, row):
     """t(1e-3) of a furnace measurement: measured directly under RQMC, from σ and the
-    rate otherwise."""
+    rate otherwise; plus the one-off CPU time of the pilot that tuned the estimator for
+    the job (`"survival": "efficient"` roulette), which a job pays once."""
+    pilot = f.get("tuning_seconds") or 0.0
     if "rse" in f:
-        return f["t3"]
-    return t3(f["sigma"], row.expected, f["rate"])
+        return None if f["t3"] is None else f["t3"] + pilot
+    return t3(f["sigma"], row.expected, f["rate"]) + pilot
 
 
 def fmt(x, d=3):

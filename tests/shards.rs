@@ -38,6 +38,24 @@ fn report_json(suite: &ResolvedSuite, threads: usize) -> serde_json::Value {
     without_timing(serde_json::to_value(Report::new(suite, &run)).unwrap())
 }
 
+/// The report merged from `count` shards of `suite` (seed 5), each through its JSON.
+fn merged_report(suite: &ResolvedSuite, count: u64) -> serde_json::Value {
+    let stop = AtomicBool::new(false);
+    let options = RunOptions {
+        seed: 5,
+        stop: &stop,
+        family: None,
+    };
+    let shards: Vec<ShardFile> = (0..count)
+        .map(|index| {
+            let f = run_shard(suite, Shard { index, count }, &options, &Quiet).unwrap();
+            serde_json::from_str(&serde_json::to_string(&f).unwrap()).unwrap()
+        })
+        .collect();
+    let (suite, run) = merge_shards(shards, None).unwrap();
+    without_timing(serde_json::to_value(Report::new(&suite, &run)).unwrap())
+}
+
 #[test]
 fn merged_shards_equal_the_unsharded_run_and_threads_do_not_matter() {
     let s = suite();
@@ -169,6 +187,33 @@ fn the_binary_merges_shards_to_the_unsharded_report() {
     );
 }
 
+/// A roulette whose threshold each job's pilot chooses: the pilot runs on the job's own
+/// stream, so the choice (named in the report's notes) and every number are the same on
+/// 1 and 2 threads and merged from 2 shards.
+#[test]
+fn a_tuned_roulette_is_the_same_for_any_threads_and_shards() {
+    let text = TINY.replace(
+        r#""replicas": 3,"#,
+        r#""replicas": 3, "roulette": {"on": {"survival": "efficient"}},"#,
+    );
+    let s = ResolvedSuite::from_text(text, Path::new("tiny.json")).unwrap();
+    let whole = report_json(&s, 2);
+    assert_eq!(
+        whole,
+        report_json(&s, 1),
+        "the thread count changed a number"
+    );
+    let notes = whole.to_string();
+    assert!(
+        notes.contains("the threshold chosen for this job by a pilot"),
+        "{notes}"
+    );
+    assert!(
+        merged_report(&s, 2) == whole,
+        "2 shards merged to a different report"
+    );
+}
+
 /// Under the Sobol sampler too (each batch starts its replica's sequence at its first
 /// sample, whichever thread or shard samples it): `suites/rqmc.json` at 1/16 of its
 /// budget, merged from 3 shards, equals the unsharded run on 1 and 2 threads.
@@ -189,19 +234,8 @@ fn quasi_random_shards_and_threads_change_nothing() {
         .unwrap()
         .iter()
         .any(|c| c["sampler"] == "sobol"));
-    let stop = AtomicBool::new(false);
-    let options = RunOptions {
-        seed: 5,
-        stop: &stop,
-        family: None,
-    };
-    let shards: Vec<ShardFile> = (0..3)
-        .map(|index| {
-            let f = run_shard(&s, Shard { index, count: 3 }, &options, &Quiet).unwrap();
-            serde_json::from_str(&serde_json::to_string(&f).unwrap()).unwrap()
-        })
-        .collect();
-    let (suite, run) = merge_shards(shards, None).unwrap();
-    let merged = without_timing(serde_json::to_value(Report::new(&suite, &run)).unwrap());
-    assert!(merged == whole, "3 shards merged to a different report");
+    assert!(
+        merged_report(&s, 3) == whole,
+        "3 shards merged to a different report"
+    );
 }

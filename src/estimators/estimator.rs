@@ -74,6 +74,19 @@ pub trait Estimator: Send + Sync {
         Vec::new()
     }
 
+    /// This estimator with its free choices made for `scene` and `sensor` by a pilot run
+    /// from `seed` (e.g. a roulette threshold, [`super::ChosenThreshold`]); the study
+    /// engine asks once a job, before sampling it. `None` (the default): nothing to
+    /// choose, the estimator runs as it is.
+    fn tuned(
+        &self,
+        _scene: &Scene,
+        _sensor: &dyn Sensor,
+        _seed: u64,
+    ) -> Option<Box<dyn Estimator>> {
+        None
+    }
+
     /// The bug planted in this estimator on purpose, for the gates to show their power
     /// ([`super::planted`]); `None` (the default) for an estimator meant to be right.
     fn planted(&self) -> Option<PlantedBug> {
@@ -99,6 +112,9 @@ impl<E: Estimator + ?Sized> Estimator for &E {
     }
     fn diagnostics(&self, scene: &Scene, sensor: &dyn Sensor) -> Vec<super::Diagnostic> {
         (**self).diagnostics(scene, sensor)
+    }
+    fn tuned(&self, scene: &Scene, sensor: &dyn Sensor, seed: u64) -> Option<Box<dyn Estimator>> {
+        (**self).tuned(scene, sensor, seed)
     }
     fn planted(&self) -> Option<PlantedBug> {
         (**self).planted()

@@ -21,6 +21,7 @@ pub mod planted;
 mod roulette;
 mod rules;
 mod splats;
+mod tuning;
 mod walk;
 
 pub use directions::{BsdfSampling, DirectionSampler, UniformProjected};
@@ -37,9 +38,11 @@ pub use particle::ParticleTracer;
 pub use path::PathTracer;
 pub use planted::PlantedBug;
 pub use roulette::{
-    ConstantSurvival, RussianRoulette, SurvivalRule, ThresholdSurvival, ThroughputSurvival,
+    ChosenThreshold, ConstantSurvival, RussianRoulette, SurvivalRule, ThresholdSurvival,
+    ThroughputSurvival,
 };
 pub use splats::Splats;
+pub use tuning::{THRESHOLD_CANDIDATES, TUNING_SAMPLES};
 pub use walk::{NextEvent, Walk};
 
 #[cfg(test)]

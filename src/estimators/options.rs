@@ -1,7 +1,9 @@
 //! What an estimator may skip because the scene does not need it, each switchable off
 //! (to show that the estimate does not change and to measure the speed-up).
 
-use super::roulette::{ConstantSurvival, RussianRoulette, ThresholdSurvival, ThroughputSurvival};
+use super::roulette::{
+    ChosenThreshold, ConstantSurvival, RussianRoulette, ThresholdSurvival, ThroughputSurvival,
+};
 use super::walk::Walk;
 use serde::Serialize;
 
@@ -60,8 +62,8 @@ fn default_start_depth() -> usize {
     RussianRoulette::DEFAULT_START_DEPTH
 }
 
-/// A survival rule: `q = min(1, β)` or `q = min(1, β/t)` (the default, `t = 0.1`; both
-/// finite variance), or a constant `q ∈ (0, 1]` (whose variance is infinite in a furnace
+/// A survival rule: `q = min(1, β)` or `q = min(1, β/t)` (the default, `t = 0.1`, or `t`
+/// chosen per job: all finite variance), or a constant `q ∈ (0, 1]` (whose variance is infinite in a furnace
 /// of albedo `ρ` when `q ≤ ρ²`).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Deserialize, Serialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
@@ -71,6 +73,9 @@ pub enum Survival {
     Constant(f64),
     /// `q = min(1, β/t)` with `t ∈ (0, 1]` (see [`ThresholdSurvival`]).
     Threshold(f64),
+    /// `q = min(1, β/t)` with `t` chosen for each job by a pilot, for the least variance
+    /// × cost (see [`ChosenThreshold`]).
+    Efficient,
 }
 
 impl Default for Survival {
@@ -100,6 +105,10 @@ impl Roulette {
                 start_depth,
                 ThresholdSurvival { threshold },
             )),
+            Roulette::On {
+                start_depth,
+                survival: Survival::Efficient,
+            } => Some(RussianRoulette::new(start_depth, ChosenThreshold::UNCHOSEN)),
         }
     }
 

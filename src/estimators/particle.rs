@@ -14,6 +14,7 @@ use super::estimator::{Applicability, Estimator};
 use super::mis::Heuristic;
 use super::rules::{Exact, Rules};
 use super::splats::Splats;
+use super::tuning::Pilot;
 use super::walk::{uniform_pair, NextEvent, Walk};
 use super::Diagnostic;
 use crate::scene::bsdf::Transport;
@@ -244,12 +245,34 @@ impl Estimator for ParticleTracer {
         self.sample_by(&Exact, scene, sensor, rng, out)
     }
 
+    fn tuned(&self, scene: &Scene, sensor: &dyn Sensor, seed: u64) -> Option<Box<dyn Estimator>> {
+        self.tuned_for(scene, sensor, seed)
+            .map(|t| Box::new(t) as Box<dyn Estimator>)
+    }
+
     fn diagnostics(&self, scene: &Scene, _sensor: &dyn Sensor) -> Vec<Diagnostic> {
         self.walk.diagnostics(scene)
     }
 }
 
 impl ParticleTracer {
+    /// This tracer with its walk's free choices made for `scene` and `sensor` by a
+    /// pilot from `seed` ([`Estimator::tuned`]; `None`: nothing to choose).
+    pub(crate) fn tuned_for(&self, scene: &Scene, sensor: &dyn Sensor, seed: u64) -> Option<Self> {
+        let pilot = Pilot {
+            measurements: sensor.measurements(),
+            terms: self.terms(),
+            paths: 1,
+            seed,
+        };
+        let walk = self
+            .walk
+            .tuned(&pilot, Self::new, |tracer, rules, rng, out| {
+                tracer.sample_by(rules, scene, sensor, rng, out)
+            })?;
+        Some(Self::new(walk))
+    }
+
     /// [`Estimator::sample`] with the walk's factors taken from `rules`.
     pub(crate) fn sample_by(
         &self,

@@ -12,6 +12,7 @@ use super::lights::{
 use super::mis::Heuristic;
 use super::rules::{Exact, Rules};
 use super::splats::Splats;
+use super::tuning::Pilot;
 use super::walk::{uniform_pair, NextEvent, Walk};
 use super::Diagnostic;
 use crate::scene::bsdf::Transport;
@@ -379,6 +380,11 @@ impl Estimator for PathTracer {
         self.sample_by(&Exact, scene, sensor, rng, out)
     }
 
+    fn tuned(&self, scene: &Scene, sensor: &dyn Sensor, seed: u64) -> Option<Box<dyn Estimator>> {
+        self.tuned_for(scene, sensor, seed)
+            .map(|t| Box::new(t) as Box<dyn Estimator>)
+    }
+
     fn diagnostics(&self, scene: &Scene, _sensor: &dyn Sensor) -> Vec<Diagnostic> {
         let mut out = self.walk.diagnostics(scene);
         // Pure NEE that samples a touching emitter by area (MIS weights bound the
@@ -401,6 +407,29 @@ impl Estimator for PathTracer {
 }
 
 impl PathTracer {
+    /// This tracer with its walk's free choices made for `scene` and `sensor` by a
+    /// pilot from `seed` ([`Estimator::tuned`]; `None`: nothing to choose).
+    pub(crate) fn tuned_for(&self, scene: &Scene, sensor: &dyn Sensor, seed: u64) -> Option<Self> {
+        let pilot = Pilot {
+            measurements: sensor.measurements(),
+            terms: self.terms(),
+            paths: sensor.measurements(),
+            seed,
+        };
+        let walk = self.walk.tuned(
+            &pilot,
+            |walk| Self {
+                walk,
+                ..self.clone()
+            },
+            |tracer, rules, rng, out| tracer.sample_by(rules, scene, sensor, rng, out),
+        )?;
+        Some(Self {
+            walk,
+            ..self.clone()
+        })
+    }
+
     /// [`Estimator::sample`] with the walk's factors taken from `rules`.
     pub(crate) fn sample_by(
         &self,

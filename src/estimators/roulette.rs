@@ -24,6 +24,12 @@
 //! meter on the whole sphere, which every connection reaches, `t = 0.3` is 0.14–0.17×
 //! and `q = min(1, β)` from bounce 3 is 0.05× (ρ = 0.5) and 0.03× (ρ = 0.9). Under the
 //! disk light all three are alike.
+//!
+//! Since the best `t` depends on the sensor, [`ChosenThreshold`] leaves it to each job:
+//! a pilot ([`super::tuning`]) keeps the candidate of least variance × cost. It picks
+//! `t = 1` through that camera, `t ≤ 0.1` for the whole-sphere meter, and `t = 0.003` for
+//! path tracing in the furnace sphere, whose NEE and BSDF estimates are nearly the
+//! same at every vertex, so that a deep path costs little variance.
 
 use super::estimate::Diagnostic;
 use crate::scene::Scene;
@@ -40,6 +46,11 @@ pub trait SurvivalRule: Send + Sync + Debug {
     /// multiplies the throughput by `factor`, for the variance check (`q > factor²`).
     fn steady_survival(&self, factor: f64) -> f64;
     fn name(&self) -> String;
+    /// Whether a job's pilot should choose the rule's threshold ([`ChosenThreshold`]
+    /// before the choice); `false` for a rule that is fixed.
+    fn chosen_per_job(&self) -> bool {
+        false
+    }
 }
 
 /// `q = min(1, β)`: finite variance whenever every per-bounce factor is < 1.
@@ -79,6 +90,60 @@ impl SurvivalRule for ThresholdSurvival {
     }
     fn name(&self) -> String {
         format!("q = min(1, β/{})", self.threshold)
+    }
+}
+
+/// `q = min(1, β/t)` with `t` chosen for each job (scene and sensor) by a pilot,
+/// [`super::tuning`]: the threshold of [`ThresholdSurvival`] that makes the job most
+/// efficient. Until it is chosen (an estimator sampled outside a job) `t` is the
+/// default, 0.1; the variance is finite for every `t ∈ (0, 1]`, as for
+/// [`ThresholdSurvival`].
+#[derive(Clone, Copy, Debug)]
+pub struct ChosenThreshold {
+    /// The threshold in use.
+    pub threshold: f64,
+    /// Whether a pilot chose it (`false`: the default, waiting for a job's pilot).
+    pub chosen: bool,
+}
+
+impl ChosenThreshold {
+    /// Before a job's pilot: `t = 0.1`.
+    pub const UNCHOSEN: ChosenThreshold = ChosenThreshold {
+        threshold: RussianRoulette::DEFAULT_THRESHOLD,
+        chosen: false,
+    };
+
+    /// The fixed rule of the same threshold.
+    #[inline]
+    fn as_fixed(&self) -> ThresholdSurvival {
+        ThresholdSurvival {
+            threshold: self.threshold,
+        }
+    }
+}
+
+impl SurvivalRule for ChosenThreshold {
+    fn survival(&self, throughput: f64, depth: usize) -> f64 {
+        self.as_fixed().survival(throughput, depth)
+    }
+    fn steady_survival(&self, factor: f64) -> f64 {
+        self.as_fixed().steady_survival(factor)
+    }
+    fn name(&self) -> String {
+        if self.chosen {
+            format!(
+                "q = min(1, β/{}), the threshold chosen for this job by a pilot",
+                self.threshold
+            )
+        } else {
+            format!(
+                "q = min(1, β/t), t chosen for each job by a pilot (t = {} outside a job)",
+                self.threshold
+            )
+        }
+    }
+    fn chosen_per_job(&self) -> bool {
+        !self.chosen
     }
 }
 

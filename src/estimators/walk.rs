@@ -13,8 +13,10 @@ use super::directions::{BsdfSampling, DirectionSampler, UniformProjected};
 use super::estimate::Diagnostic;
 use super::mis::Heuristic;
 use super::options::Skips;
-use super::roulette::{RussianRoulette, SurvivalRule};
+use super::roulette::{ChosenThreshold, RussianRoulette, SurvivalRule};
 use super::rules::Rules;
+use super::tuning::{self, Counting, Pilot};
+use super::Splats;
 use crate::scene::Scene;
 use crate::Generator;
 use glam::DVec2;
@@ -83,6 +85,29 @@ impl Walk {
                 .as_ref()
                 .map(|rr| (rr.start_depth, rr.rule.as_ref())),
         )
+    }
+
+    /// This walk with its roulette threshold chosen for a job by `pilot` (see
+    /// [`tuning`]), the candidates' walks made tracers by `build` and sampled by
+    /// `sample`; `None` when its rule has nothing to choose, or no pilot gave a finite
+    /// score (the default threshold then stays).
+    pub(crate) fn tuned<E>(
+        &self,
+        pilot: &Pilot,
+        build: impl Fn(Walk) -> E,
+        sample: impl Fn(&E, &Counting, &mut Generator, &mut Splats),
+    ) -> Option<Walk> {
+        let rr = self.roulette.as_ref().filter(|r| r.rule.chosen_per_job())?;
+        let best = tuning::best(&pilot.scores(self, build, sample))?;
+        let mut walk = self.clone();
+        walk.roulette = Some(RussianRoulette::new(
+            rr.start_depth,
+            ChosenThreshold {
+                threshold: best.threshold,
+                chosen: true,
+            },
+        ));
+        Some(walk)
     }
 
     pub(crate) fn describe(&self) -> String {

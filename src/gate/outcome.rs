@@ -85,6 +85,11 @@ pub struct CaseOutcome {
     pub time_per_sample: Option<f64>,
     /// `1/(σ² t)`, `t` the CPU time per sample.
     pub efficiency: Option<f64>,
+    /// CPU time of the pilot that tuned the estimator for this job (its roulette
+    /// threshold, [`crate::estimators::ChosenThreshold`]): a one-off cost, in neither
+    /// `thread_seconds` nor `time_per_sample`. Absent when nothing was tuned.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tuning_seconds: Option<f64>,
     /// The pooled moments of measurement 0 (what `furnace bench` tracks across commits:
     /// the same measurement in every run, whichever the gate reported). Not in
     /// `report.json`.
@@ -165,6 +170,7 @@ impl CaseOutcome {
             thread_seconds: 0.0,
             time_per_sample: None,
             efficiency: None,
+            tuning_seconds: None,
             first_moments: None,
             bias_plan: None,
             power: None,
@@ -211,6 +217,14 @@ impl CaseOutcome {
         out.non_finite = est.non_finite();
         out.misplaced = pooled.misplaced;
         out.diagnostics = est.diagnostics.iter().map(|d| d.to_string()).collect();
+        if let Some(t) = &sampled.tuning {
+            out.tuning_seconds = Some(t.seconds);
+            out.diagnostics.push(format!(
+                "sampled as the job's pilot tuned it ({} samples per candidate; its CPU time is `tuning_seconds`, not in the time per sample): {}",
+                crate::estimators::TUNING_SAMPLES,
+                t.estimator
+            ));
+        }
         if pooled.misplaced > 0 {
             out.diagnostics.push(format!(
                 "{} contributions went to measurements that do not exist",

@@ -4,7 +4,9 @@
 //! ```text
 //! run seed ──job──▶ job seed ──replica r──▶ replica seed ──batch b──▶ PCG64 stream
 //!                       │                        └──block k──▶ Sobol scramble ──path j──▶ path scramble
-//!                       └──pilot──▶ pilot seed (the bias budget's pilot run)
+//!                       ├──pilot──▶ pilot seed (the bias budget's pilot run)
+//!                       └──tuning──▶ tuning seed (the pilot that makes an estimator's
+//!                                    free choices for the job, e.g. its roulette)
 //! ```
 //!
 //! (The Sobol branch is the quasi-random sampler's, [`super::generator::Sampler::Sobol`]:
@@ -53,6 +55,13 @@ pub fn replica(job: u64, r: u32) -> u64 {
 /// samples that are judged stay independent of how many of them were chosen.
 pub fn pilot(seed: u64) -> u64 {
     seed ^ 0x9110_7000_0000_0001
+}
+
+/// The seed of the pilot that makes an estimator's free choices for a job
+/// ([`crate::estimators::Estimator::tuned`]): a stream of its own, so the job's samples
+/// stay independent of the choice.
+pub fn tuning(seed: u64) -> u64 {
+    mix(seed ^ 0x70E5_7000_0000_0007)
 }
 
 /// The seed of the second estimator of a comparison, independent of the first's.
@@ -115,6 +124,7 @@ mod tests {
             pilot(1),
             second(1),
             second_pilot(1),
+            tuning(1),
         ];
         let pinned = GOLDEN;
         assert_eq!(got, pinned, "seed derivation changed: {got:#018x?}");
@@ -157,7 +167,7 @@ mod tests {
 
     /// Checked against an independent SplitMix64 in Python (`mix(0)` is SplitMix64's
     /// well-known first output from state 0).
-    const GOLDEN: [u64; 9] = [
+    const GOLDEN: [u64; 10] = [
         0xe220_a839_7b1d_cdaf,
         0x910a_2dec_8902_5cc1,
         0x0936_eb4e_e2ce_635c,
@@ -167,6 +177,7 @@ mod tests {
         0x9110_7000_0000_0000,
         0x5dee_ce66_d1ce_5eec,
         0x9110_7000_0000_000b,
+        0x0fd0_7efd_f636_4c75,
     ];
     /// `sobol_block`, `sobol_path` and the first output of `sobol_pad(1, 2)`, checked
     /// against an independent SplitMix64 and MCG128-XSL-RR in Python.

@@ -11,11 +11,13 @@
 use super::clock::cpu_timed;
 use super::{next_round, JobPlan, Stopped, StudyError};
 use crate::estimators::{sample_batch_until, BatchRecord, BatchTally, Estimate, Estimator};
+use crate::runner::seed;
 use crate::runner::{self, RunError, Sampler, Tally};
 use crate::scene::Scene;
 use crate::sensors::Sensor;
 use crate::stats::Accumulator;
 use serde::{Deserialize, Serialize};
+use std::sync::Arc;
 
 use super::Job;
 
@@ -53,6 +55,12 @@ impl CurvePoint {
 
 /// Where a job's batches come from.
 pub trait Source {
+    /// What the job's tuning pilot chose ([`Estimator::tuned`]); `None`: the estimator
+    /// samples as the job has it.
+    fn tuning(&self) -> Option<Tuning> {
+        None
+    }
+
     /// Hands batches `[from, to)` of every replica to `fold` (each replica's in batch
     /// order); `Ok(false)` if it was interrupted (what was handed over stays folded).
     fn round(
@@ -65,11 +73,17 @@ pub trait Source {
 }
 
 /// Samples the batches on the current rayon pool, each timed by the CPU time of the
-/// thread that sampled it ([`cpu_timed`]).
+/// thread that sampled it ([`cpu_timed`]), with the job's estimator as its pilot tuned
+/// it ([`Estimator::tuned`], from [`seed::tuning`] of the job's seed: the same choice for
+/// every thread count and shard).
 pub struct Live<'a> {
     pub scene: &'a Scene,
     pub sensor: &'a dyn Sensor,
     pub estimator: &'a dyn Estimator,
+    /// The job's estimator with its free choices made, if it has any.
+    pub tuned: Option<Arc<dyn Estimator>>,
+    /// The tuning pilot's CPU time (0 without one).
+    pub tuning_seconds: f64,
     /// Checked between groups of batches: `true` stops the round.
     pub stop: &'a (dyn Fn() -> bool + Sync),
     /// Told the sample count of every finished batch.
@@ -77,11 +91,24 @@ pub struct Live<'a> {
 }
 
 impl<'a> Live<'a> {
+    /// The job's source; runs the estimator's tuning pilot if the job applies.
     pub fn new(job: &Job<'a>) -> Self {
+        let (tuned, tuning_seconds) = cpu_timed(|| {
+            job.applicability()
+                .applies()
+                .then(|| {
+                    job.estimator
+                        .tuned(job.scene, job.sensor, seed::tuning(job.seed))
+                })
+                .flatten()
+                .map(Arc::from)
+        });
         Self {
             scene: job.scene,
             sensor: job.sensor,
             estimator: job.estimator,
+            tuned,
+            tuning_seconds,
             stop: &|| false,
             sampled: &|_| {},
         }
@@ -96,7 +123,21 @@ impl<'a> Live<'a> {
     }
 }
 
+impl Live<'_> {
+    /// The estimator that samples: the tuned one, or the job's.
+    fn sampling(&self) -> &dyn Estimator {
+        self.tuned.as_deref().unwrap_or(self.estimator)
+    }
+}
+
 impl Source for Live<'_> {
+    fn tuning(&self) -> Option<Tuning> {
+        self.tuned.as_ref().map(|e| Tuning {
+            estimator: e.name(),
+            seconds: self.tuning_seconds,
+        })
+    }
+
     fn round(
         &mut self,
         plan: &JobPlan,
@@ -120,7 +161,7 @@ impl Source for Live<'_> {
                     sample_batch_until(
                         self.scene,
                         self.sensor,
-                        self.estimator,
+                        self.sampling(),
                         &plan.replica(r),
                         plan.sampler,
                         b,
@@ -154,12 +195,18 @@ impl Source for Live<'_> {
     }
 }
 
-/// Batches recorded earlier (by the shards of a run), per replica in batch order.
+/// Batches recorded earlier (by the shards of a run), per replica in batch order, with
+/// what the shards' tuning pilot chose (each shard ran the same one).
 pub struct Recorded {
     pub replicas: Vec<Vec<BatchRecord>>,
+    pub tuning: Option<Tuning>,
 }
 
 impl Source for Recorded {
+    fn tuning(&self) -> Option<Tuning> {
+        self.tuning.clone()
+    }
+
     fn round(
         &mut self,
         plan: &JobPlan,
@@ -276,6 +323,14 @@ fn replica_means(replicas: &[Replica]) -> Vec<Accumulator> {
 /// for the check that the replicas' variances agree.
 pub const REPLICA_CHECK_VALUES: usize = 16;
 
+/// A job's tuning pilot ([`Estimator::tuned`]): the estimator it made, by name, and its
+/// CPU time (a one-off cost, outside the per-sample times).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Tuning {
+    pub estimator: String,
+    pub seconds: f64,
+}
+
 /// What the engine sampled for a job.
 #[derive(Clone, Debug)]
 pub struct Sampled {
@@ -292,6 +347,8 @@ pub struct Sampled {
     pub curve: Vec<CurvePoint>,
     /// Wall time of the sampling.
     pub seconds: f64,
+    /// What the job's tuning pilot chose ([`Source::tuning`]).
+    pub tuning: Option<Tuning>,
 }
 
 impl Sampled {
@@ -299,7 +356,10 @@ impl Sampled {
     pub fn estimate(&self, job: &Job) -> Option<Estimate> {
         let pooled = self.pooled.as_ref()?;
         Some(Estimate {
-            estimator: job.estimator.name(),
+            estimator: self
+                .tuning
+                .as_ref()
+                .map_or_else(|| job.estimator.name(), |t| t.estimator.clone()),
             sensor: job.sensor.name(),
             terms: job.estimator.terms().max(1),
             values: pooled.values.clone(),
@@ -397,6 +457,7 @@ pub fn drive(
         stopped,
         curve,
         seconds: clock(),
+        tuning: source.tuning(),
     })
 }
 

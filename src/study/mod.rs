@@ -29,7 +29,7 @@ pub use budget::{
 };
 pub use clock::{cpu_timed, thread_cpu_seconds};
 pub use cost::{forecast, CostForecast, PROBE_SAMPLES, PROBE_SECONDS};
-pub use engine::{drive, CurvePoint, Live, Recorded, Sampled, Source, ROUNDING};
+pub use engine::{drive, CurvePoint, Live, Recorded, Sampled, Source, Tuning, ROUNDING};
 pub use job::Job;
 pub use plan::{JobPlan, Streams};
 pub use schedule::{next_round, relative_std_error, Stopped};

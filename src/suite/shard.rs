@@ -8,7 +8,7 @@ use super::run::{jobs, Observer, RunOptions, SuiteRun, SuiteRunError};
 use crate::estimators::{Applicability, BatchRecord};
 use crate::runner::{RunError, Shard};
 use crate::study::{Live, Source};
-use crate::study::{Recorded, StudyError};
+use crate::study::{Recorded, StudyError, Tuning};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 use std::sync::atomic::Ordering;
@@ -61,6 +61,10 @@ pub struct ShardJob {
     pub name: String,
     pub seconds: f64,
     pub replicas: Vec<Vec<BatchRecord>>,
+    /// What the job's tuning pilot chose, if the estimator has free choices (every shard
+    /// runs the same pilot, from the job's seed).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tuning: Option<Tuning>,
 }
 
 impl ShardFile {
@@ -383,7 +387,16 @@ pub fn merge_named_shards(
             }
         }
         let no_clock = || 0.0;
-        let mut source = Recorded { replicas };
+        // Every shard ran the job's pilot: the same choice, paid once each.
+        let tuning = parts.iter().find_map(|p| p.tuning.clone()).map(|t| Tuning {
+            seconds: parts
+                .iter()
+                .filter_map(|p| p.tuning.as_ref())
+                .map(|t| t.seconds)
+                .sum(),
+            ..t
+        });
+        let mut source = Recorded { replicas, tuning };
         let mut outcome = sj
             .conclude(&plan, &mut source, &no_clock)
             .map_err(study_error)?
@@ -450,6 +463,7 @@ pub fn run_shard(
             estimator: sj.key.estimator,
             name: sj.name.clone(),
             seconds: job_start.elapsed().as_secs_f64(),
+            tuning: source.tuning(),
             replicas,
         });
     }

@@ -82,6 +82,7 @@ pub fn without_timing(mut v: serde_json::Value) -> serde_json::Value {
                     "thread_seconds",
                     "time_per_sample",
                     "efficiency",
+                    "tuning_seconds",
                     "shards",
                 ] {
                     m.remove(key);

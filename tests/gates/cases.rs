@@ -10,7 +10,8 @@
 use super::closed::{radial_mean, rectangle_mean};
 use super::planted_sensor::CosineTwice;
 use furnace::estimators::{
-    BySolidAngle, ConstantSurvival, Estimator, ParticleTracer, PathTracer, RussianRoulette,
+    BySolidAngle, ChosenThreshold, ConstantSurvival, Estimator, ParticleTracer, PathTracer,
+    RussianRoulette,
 };
 use furnace::scene::bsdf::OutgoingLobe;
 use furnace::scene::emitter::{CollimatedBeam, DiffuseEmission, PointLight};
@@ -673,4 +674,9 @@ pub fn estimators() -> Vec<Named> {
 /// the furnace of ρ = 0.5: `q > ρ²`).
 pub fn constant_roulette() -> RussianRoulette {
     RussianRoulette::new(1, ConstantSurvival { q: 0.6 })
+}
+
+/// Roulette `q = min(1, β/t)` from the first bounce, `t` chosen for each job by a pilot.
+pub fn efficient_roulette() -> Option<RussianRoulette> {
+    Some(RussianRoulette::new(1, ChosenThreshold::UNCHOSEN))
 }

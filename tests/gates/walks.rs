@@ -10,6 +10,10 @@
 //! gate is exact up to rounding (`stats::ROUNDING_TOLERANCE`), and its sibling fails by
 //! the light it sends beyond the limit.
 //!
+//! The roulette whose threshold a job's pilot chooses (`ChosenThreshold`) is gated with
+//! the same planted sibling, tuned as its base would be: the choice is the estimator's,
+//! the defect stays.
+//!
 //! Statistics as in [`super::budget`].
 
 use super::cases::*;
@@ -95,6 +99,26 @@ pub fn walk_gates() -> Vec<WalkGate> {
             METER,
             planted(
                 ParticleTracer::bsdf().with_roulette(roulette()),
+                RouletteNotDivided::on,
+            ),
+            Expected::Total,
+        ),
+        gate(
+            "PT nee, roulette threshold chosen per job",
+            false,
+            RADIANCE,
+            planted(
+                PathTracer::nee().with_roulette(efficient_roulette()),
+                RouletteNotDivided::on,
+            ),
+            Expected::Total,
+        ),
+        gate(
+            "LT connect, roulette threshold chosen per job",
+            false,
+            CAMERA,
+            planted(
+                ParticleTracer::connect().with_roulette(efficient_roulette()),
                 RouletteNotDivided::on,
             ),
             Expected::Total,

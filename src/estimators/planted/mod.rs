@@ -39,12 +39,16 @@ mod sealed {
             rng: &mut Generator,
             out: &mut Splats,
         );
+        /// The walk with its free choices made for a job ([`Estimator::tuned`]).
+        fn tuned_for(&self, scene: &Scene, sensor: &dyn Sensor, seed: u64) -> Option<Self>
+        where
+            Self: Sized;
     }
 }
 
 /// An estimator whose walk a defect can be planted in: [`PathTracer`] and
 /// [`ParticleTracer`] (sealed).
-pub trait Traced: Estimator + Clone + sealed::Walker {}
+pub trait Traced: Estimator + Clone + sealed::Walker + 'static {}
 
 impl sealed::Walker for PathTracer {
     fn sample_by(
@@ -56,6 +60,9 @@ impl sealed::Walker for PathTracer {
         out: &mut Splats,
     ) {
         PathTracer::sample_by(self, rules, scene, sensor, rng, out)
+    }
+    fn tuned_for(&self, scene: &Scene, sensor: &dyn Sensor, seed: u64) -> Option<Self> {
+        PathTracer::tuned_for(self, scene, sensor, seed)
     }
 }
 impl Traced for PathTracer {}
@@ -70,6 +77,9 @@ impl sealed::Walker for ParticleTracer {
         out: &mut Splats,
     ) {
         ParticleTracer::sample_by(self, rules, scene, sensor, rng, out)
+    }
+    fn tuned_for(&self, scene: &Scene, sensor: &dyn Sensor, seed: u64) -> Option<Self> {
+        ParticleTracer::tuned_for(self, scene, sensor, seed)
     }
 }
 impl Traced for ParticleTracer {}
@@ -136,6 +146,14 @@ macro_rules! planted {
             }
             fn diagnostics(&self, scene: &Scene, sensor: &dyn Sensor) -> Vec<Diagnostic> {
                 self.inner.diagnostics(scene, sensor)
+            }
+            /// The base tuned as it would be alone (its pilot runs the exact rules), the
+            /// defect kept.
+            fn tuned(&self, scene: &Scene, sensor: &dyn Sensor, seed: u64) -> Option<Box<dyn Estimator>> {
+                let inner = sealed::Walker::tuned_for(&self.inner, scene, sensor, seed)?;
+                let mut me = self.clone();
+                me.inner = inner;
+                Some(Box::new(me))
             }
             fn planted(&self) -> Option<PlantedBug> {
                 let $me = self;
