@@ -212,6 +212,58 @@ fn a_tuned_roulette_is_the_same_for_any_threads_and_shards() {
         merged_report(&s, 2) == whole,
         "2 shards merged to a different report"
     );
+    // A shard whose pilot chose otherwise (another build's) is refused by name.
+    let stop = AtomicBool::new(false);
+    let options = RunOptions {
+        seed: 5,
+        stop: &stop,
+        family: None,
+    };
+    let mut shards: Vec<ShardFile> = (0..2)
+        .map(|index| run_shard(&s, Shard { index, count: 2 }, &options, &Quiet).unwrap())
+        .collect();
+    let job = shards[1]
+        .jobs
+        .iter_mut()
+        .find(|j| j.tuning.is_some())
+        .unwrap();
+    job.tuning.as_mut().unwrap().note = "chose something else".into();
+    let err = merge_shards(shards, None).unwrap_err().to_string();
+    assert!(err.contains("tuned differently"), "{err}");
+}
+
+/// A tuned job's bias budget is planned for the estimator it samples: path_nee in the
+/// furnace at the chosen `t = 0.003` has a relative σ per sample 33× smaller than at
+/// the default 0.1, so its plan falls from 45 209 samples to the floor of 4 096 (at the
+/// default σ it would be 11× short), and its pass has the power the plan claims.
+#[test]
+fn a_tuned_job_is_planned_for_the_estimator_it_samples() {
+    let suite = |roulette: &str| {
+        let text = format!(
+            r#"{{"name": "t", "seed": 3, "cases": [{{"name": "furnace",
+            "scene": {{"furnace_sphere": {{"radius": 1.0, "le": 1.0, "albedo": 0.5}}}},
+            "sensors": [{{"radiance_meter": {{"position": [0, 0, 0], "direction": [0, 0, 1]}}}}],
+            "estimators": ["path_nee"], {roulette}
+            "budget": {{"bias": {{"relative": 0.001, "power": 0.9, "max_samples": 4000000, "pilot_samples": 4096}}}},
+            "alpha": 1e-4, "replicas": 4}}]}}"#
+        );
+        let s = ResolvedSuite::from_text(text, Path::new("t.json")).unwrap();
+        report_json(&s, 2)["cases"][0].clone()
+    };
+    let tuned = suite(r#""roulette": {"on": {"survival": "efficient"}},"#);
+    let fixed = suite("");
+    let planned = |c: &serde_json::Value| c["bias_plan"]["samples"].as_u64().unwrap();
+    assert!(
+        planned(&tuned) * 10 < planned(&fixed),
+        "{} vs {}",
+        planned(&tuned),
+        planned(&fixed)
+    );
+    assert_eq!(tuned["verdict"], "pass", "{tuned}");
+    assert!(
+        tuned["power"]["achieved"].as_f64().unwrap() >= 0.9,
+        "{tuned}"
+    );
 }
 
 /// Under the Sobol sampler too (each batch starts its replica's sequence at its first

@@ -116,7 +116,7 @@ pub fn sample_particle(
         // `1/|A|` cached at build (the shape's own `pdf_area`, without the call).
         let scale = 1.0 / (pmf * scene.pdf_area(id));
         return Some(Particle {
-            ray: x.spawn(w),
+            ray: x.spawn_unit(w),
             weight: PI * scene.le(&x, w) * scale,
             origin: ParticleOrigin::Surface { x, scale },
             direction_pdf: cosine_hemisphere_pdf(local.z),

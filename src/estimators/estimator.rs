@@ -4,6 +4,7 @@
 
 use super::planted::PlantedBug;
 use super::splats::Splats;
+use crate::runner::Sampler;
 use crate::scene::Scene;
 use crate::sensors::Sensor;
 use crate::Generator;
@@ -74,17 +75,12 @@ pub trait Estimator: Send + Sync {
         Vec::new()
     }
 
-    /// This estimator with its free choices made for `scene` and `sensor` by a pilot run
-    /// from `seed` (e.g. a roulette threshold, [`super::ChosenThreshold`]); the study
-    /// engine asks once a job, before sampling it. `None` (the default): nothing to
-    /// choose, the estimator runs as it is.
-    fn tuned(
-        &self,
-        _scene: &Scene,
-        _sensor: &dyn Sensor,
-        _seed: u64,
-    ) -> Option<Box<dyn Estimator>> {
-        None
+    /// This estimator with its free choices made for `scene` and `sensor` by a pilot on
+    /// `job`'s stream (e.g. a roulette threshold, [`super::ChosenThreshold`]); the suite
+    /// and the gate ask once a job, before they plan or sample it. [`Tuned::Nothing`]
+    /// (the default): nothing to choose.
+    fn tuned(&self, _scene: &Scene, _sensor: &dyn Sensor, _job: TuningJob) -> Tuned {
+        Tuned::Nothing
     }
 
     /// The bug planted in this estimator on purpose, for the gates to show their power
@@ -94,30 +90,83 @@ pub trait Estimator: Send + Sync {
     }
 }
 
-impl<E: Estimator + ?Sized> Estimator for &E {
-    fn name(&self) -> String {
-        (**self).name()
+/// An estimator behind a pointer (`&E`, `Box<E>`) is that estimator.
+macro_rules! forward_estimator {
+    ($($pointer:ty),*) => {$(
+        impl<E: Estimator + ?Sized> Estimator for $pointer {
+            fn name(&self) -> String {
+                (**self).name()
+            }
+            fn applies(&self, scene: &Scene, sensor: &dyn Sensor) -> Applicability {
+                (**self).applies(scene, sensor)
+            }
+            fn terms(&self) -> usize {
+                (**self).terms()
+            }
+            fn max_depth(&self) -> Option<usize> {
+                (**self).max_depth()
+            }
+            fn sample(
+                &self,
+                scene: &Scene,
+                sensor: &dyn Sensor,
+                rng: &mut Generator,
+                out: &mut Splats,
+            ) {
+                (**self).sample(scene, sensor, rng, out)
+            }
+            fn diagnostics(&self, scene: &Scene, sensor: &dyn Sensor) -> Vec<super::Diagnostic> {
+                (**self).diagnostics(scene, sensor)
+            }
+            fn tuned(&self, scene: &Scene, sensor: &dyn Sensor, job: TuningJob) -> Tuned {
+                (**self).tuned(scene, sensor, job)
+            }
+            fn planted(&self) -> Option<PlantedBug> {
+                (**self).planted()
+            }
+        }
+    )*};
+}
+
+forward_estimator!(&E, Box<E>);
+
+/// What a job's tuning pilot knows of the job: the seed of the pilot's own stream
+/// ([`crate::runner::seed::tuning`] of the job's seed) and where the job's uniforms come
+/// from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct TuningJob {
+    pub seed: u64,
+    pub sampler: Sampler,
+}
+
+/// What [`Estimator::tuned`] made of an estimator for a job.
+pub enum Tuned {
+    /// Nothing to choose: the estimator runs as it is.
+    Nothing,
+    /// The estimator with its free choices made.
+    Chosen(Box<dyn Estimator>),
+    /// The pilot could not choose, for the reason given: the estimator runs with its
+    /// defaults.
+    Kept(String),
+}
+
+impl<E: Estimator + 'static> From<Option<Result<E, String>>> for Tuned {
+    fn from(t: Option<Result<E, String>>) -> Self {
+        match t {
+            None => Tuned::Nothing,
+            Some(Ok(e)) => Tuned::Chosen(Box::new(e)),
+            Some(Err(why)) => Tuned::Kept(why),
+        }
     }
-    fn applies(&self, scene: &Scene, sensor: &dyn Sensor) -> Applicability {
-        (**self).applies(scene, sensor)
-    }
-    fn terms(&self) -> usize {
-        (**self).terms()
-    }
-    fn max_depth(&self) -> Option<usize> {
-        (**self).max_depth()
-    }
-    fn sample(&self, scene: &Scene, sensor: &dyn Sensor, rng: &mut Generator, out: &mut Splats) {
-        (**self).sample(scene, sensor, rng, out)
-    }
-    fn diagnostics(&self, scene: &Scene, sensor: &dyn Sensor) -> Vec<super::Diagnostic> {
-        (**self).diagnostics(scene, sensor)
-    }
-    fn tuned(&self, scene: &Scene, sensor: &dyn Sensor, seed: u64) -> Option<Box<dyn Estimator>> {
-        (**self).tuned(scene, sensor, seed)
-    }
-    fn planted(&self) -> Option<PlantedBug> {
-        (**self).planted()
+}
+
+impl Tuned {
+    /// `Chosen` of `f` applied to the tuned estimator (a wrapper re-wrapping it).
+    pub fn map(self, f: impl FnOnce(Box<dyn Estimator>) -> Box<dyn Estimator>) -> Tuned {
+        match self {
+            Tuned::Chosen(e) => Tuned::Chosen(f(e)),
+            other => other,
+        }
     }
 }
 

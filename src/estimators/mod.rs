@@ -30,7 +30,9 @@ pub use estimate::{
     estimate, sample_batch, sample_batch_until, BatchRecord, BatchTally, Diagnostic, Estimate,
     EstimateError,
 };
-pub use estimator::{Applicability, Estimator, MeasurementEstimator, PerMeasurement};
+pub use estimator::{
+    Applicability, Estimator, MeasurementEstimator, PerMeasurement, Tuned, TuningJob,
+};
 pub use lights::EmitterSampling::{self, ByArea, BySolidAngle};
 pub use mis::Heuristic;
 pub use options::{Roulette, Skips, Survival, WalkOptions};
@@ -42,7 +44,7 @@ pub use roulette::{
     ThroughputSurvival,
 };
 pub use splats::Splats;
-pub use tuning::{THRESHOLD_CANDIDATES, TUNING_SAMPLES};
+pub use tuning::{THRESHOLD_CANDIDATES, TUNING_CELLS, TUNING_SAMPLES, TUNING_VERTICES};
 pub use walk::{NextEvent, Walk};
 
 #[cfg(test)]

@@ -10,7 +10,7 @@
 //! land on the sensor by BSDF sampling (Veach 1997, ch. 9).
 
 use super::emission::{chooses_light, sample_particle, ParticleOrigin};
-use super::estimator::{Applicability, Estimator};
+use super::estimator::{Applicability, Estimator, Tuned, TuningJob};
 use super::mis::Heuristic;
 use super::rules::{Exact, Rules};
 use super::splats::Splats;
@@ -245,9 +245,8 @@ impl Estimator for ParticleTracer {
         self.sample_by(&Exact, scene, sensor, rng, out)
     }
 
-    fn tuned(&self, scene: &Scene, sensor: &dyn Sensor, seed: u64) -> Option<Box<dyn Estimator>> {
-        self.tuned_for(scene, sensor, seed)
-            .map(|t| Box::new(t) as Box<dyn Estimator>)
+    fn tuned(&self, scene: &Scene, sensor: &dyn Sensor, job: TuningJob) -> Tuned {
+        Tuned::from(self.tuned_for(scene, sensor, job))
     }
 
     fn diagnostics(&self, scene: &Scene, _sensor: &dyn Sensor) -> Vec<Diagnostic> {
@@ -257,20 +256,26 @@ impl Estimator for ParticleTracer {
 
 impl ParticleTracer {
     /// This tracer with its walk's free choices made for `scene` and `sensor` by a
-    /// pilot from `seed` ([`Estimator::tuned`]; `None`: nothing to choose).
-    pub(crate) fn tuned_for(&self, scene: &Scene, sensor: &dyn Sensor, seed: u64) -> Option<Self> {
+    /// pilot on `job`'s stream ([`Estimator::tuned`]; `None`: nothing to choose; `Err`: why
+    /// the pilot could not).
+    pub(crate) fn tuned_for(
+        &self,
+        scene: &Scene,
+        sensor: &dyn Sensor,
+        job: TuningJob,
+    ) -> Option<Result<Self, String>> {
         let pilot = Pilot {
             measurements: sensor.measurements(),
             terms: self.terms(),
             paths: 1,
-            seed,
+            job,
         };
         let walk = self
             .walk
             .tuned(&pilot, Self::new, |tracer, rules, rng, out| {
                 tracer.sample_by(rules, scene, sensor, rng, out)
             })?;
-        Some(Self::new(walk))
+        Some(walk.map(Self::new))
     }
 
     /// [`Estimator::sample`] with the walk's factors taken from `rules`.
@@ -389,7 +394,7 @@ impl ParticleTracer {
                 p_direction = s.pdf * s.direction.z.abs();
                 from = x.point;
             }
-            ray = x.spawn(frame.to_world(s.direction));
+            ray = x.spawn_unit(frame.to_world(s.direction));
         }
     }
 }

@@ -5,7 +5,7 @@
 //! lights summed), MIS of light and BSDF sampling (Veach 1997, §9.2), Russian roulette,
 //! a depth limit and depth-resolved output (`Tᵏ Le` per `k`).
 
-use super::estimator::{Applicability, Estimator};
+use super::estimator::{Applicability, Estimator, Tuned, TuningJob};
 use super::lights::{
     area_light_pdf, chooses_emitter, has_samplable_light, sample_area_light, EmitterSampling,
 };
@@ -380,9 +380,8 @@ impl Estimator for PathTracer {
         self.sample_by(&Exact, scene, sensor, rng, out)
     }
 
-    fn tuned(&self, scene: &Scene, sensor: &dyn Sensor, seed: u64) -> Option<Box<dyn Estimator>> {
-        self.tuned_for(scene, sensor, seed)
-            .map(|t| Box::new(t) as Box<dyn Estimator>)
+    fn tuned(&self, scene: &Scene, sensor: &dyn Sensor, job: TuningJob) -> Tuned {
+        Tuned::from(self.tuned_for(scene, sensor, job))
     }
 
     fn diagnostics(&self, scene: &Scene, _sensor: &dyn Sensor) -> Vec<Diagnostic> {
@@ -408,13 +407,19 @@ impl Estimator for PathTracer {
 
 impl PathTracer {
     /// This tracer with its walk's free choices made for `scene` and `sensor` by a
-    /// pilot from `seed` ([`Estimator::tuned`]; `None`: nothing to choose).
-    pub(crate) fn tuned_for(&self, scene: &Scene, sensor: &dyn Sensor, seed: u64) -> Option<Self> {
+    /// pilot on `job`'s stream ([`Estimator::tuned`]; `None`: nothing to choose; `Err`: why
+    /// the pilot could not).
+    pub(crate) fn tuned_for(
+        &self,
+        scene: &Scene,
+        sensor: &dyn Sensor,
+        job: TuningJob,
+    ) -> Option<Result<Self, String>> {
         let pilot = Pilot {
             measurements: sensor.measurements(),
             terms: self.terms(),
             paths: sensor.measurements(),
-            seed,
+            job,
         };
         let walk = self.walk.tuned(
             &pilot,
@@ -424,10 +429,10 @@ impl PathTracer {
             },
             |tracer, rules, rng, out| tracer.sample_by(rules, scene, sensor, rng, out),
         )?;
-        Some(Self {
+        Some(walk.map(|walk| Self {
             walk,
             ..self.clone()
-        })
+        }))
     }
 
     /// [`Estimator::sample`] with the walk's factors taken from `rules`.

@@ -100,10 +100,10 @@ impl SurvivalRule for ThresholdSurvival {
 /// [`ThresholdSurvival`].
 #[derive(Clone, Copy, Debug)]
 pub struct ChosenThreshold {
-    /// The threshold in use.
-    pub threshold: f64,
+    /// The threshold in use, in `(0, 1]`.
+    threshold: f64,
     /// Whether a pilot chose it (`false`: the default, waiting for a job's pilot).
-    pub chosen: bool,
+    chosen: bool,
 }
 
 impl ChosenThreshold {
@@ -112,6 +112,25 @@ impl ChosenThreshold {
         threshold: RussianRoulette::DEFAULT_THRESHOLD,
         chosen: false,
     };
+
+    /// The rule a pilot chose, `t` one of [`super::THRESHOLD_CANDIDATES`].
+    pub(crate) fn chosen(threshold: f64) -> Self {
+        debug_assert!(threshold > 0.0 && threshold <= 1.0);
+        ChosenThreshold {
+            threshold,
+            chosen: true,
+        }
+    }
+
+    /// The threshold in use.
+    pub fn threshold(&self) -> f64 {
+        self.threshold
+    }
+
+    /// Whether a job's pilot chose it.
+    pub fn is_chosen(&self) -> bool {
+        self.chosen
+    }
 
     /// The fixed rule of the same threshold.
     #[inline]

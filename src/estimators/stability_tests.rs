@@ -147,7 +147,9 @@ fn estimates_are_pinned_bit_for_bit() {
 /// direction pair), which moves every later draw of their streams; and the disk rows of
 /// next-event estimation by solid angle when a disk's bounding cone became its own
 /// (`DirectionCone::of_disk`), not its bounding sphere's, a different sampler, and the
-/// off-axis one again when its cone was computed without cancellation (an ulp).
+/// off-axis one again when its cone was computed without cancellation (an ulp); and the
+/// furnace's particle rows when a particle's rays (from the light and after a bounce)
+/// kept their unit directions un-renormalised, as paths' do (an ulp).
 const PINNED: &[(&str, &str, u64)] = &[
     ("furnace", "path_uniform", 0x9e531fb4a6e59b11),
     ("furnace", "path_bsdf", 0x9e531fb4a6e59b11),
@@ -156,18 +158,18 @@ const PINNED: &[(&str, &str, u64)] = &[
     ("furnace", "path_mis_balance", 0xd092bb136df7b06e),
     ("furnace", "path_mis_power", 0xc1a08f07239ef9d4),
     ("furnace", "particle_bsdf", 0xa8c7f832281a39c5),
-    ("furnace", "particle_connect", 0xef345076e7942e33),
-    ("furnace", "particle_mis_power", 0xef345076e7942e33),
+    ("furnace", "particle_connect", 0xf7e962b28980372d),
+    ("furnace", "particle_mis_power", 0xf7e962b28980372d),
     ("furnace", "missing_cosine", 0x0f0dee5a9ea55aa0),
-    ("furnace", "missing_cosine_particle", 0x0f8f5c56a60b70ea),
+    ("furnace", "missing_cosine_particle", 0x17f38d98a5f6e49e),
     ("furnace", "pdf_off_by_factor", 0x0314144919e6f168),
     ("furnace", "pdf_off_by_factor_particle", 0xa8c7f832281a39c5),
     ("furnace", "roulette_not_divided", 0xaec09f9dc0c61dae),
     ("furnace", "mis_not_one", 0x86713977afa2dd7c),
-    ("furnace", "mis_not_one_particle", 0xef345076e7942e33),
+    ("furnace", "mis_not_one_particle", 0xf7e962b28980372d),
     ("furnace", "emission_twice", 0x87d5e04df7e03383),
-    ("furnace", "emission_twice_particle", 0xef345076e7942e33),
-    ("furnace", "forward_bsdf", 0xef345076e7942e33),
+    ("furnace", "emission_twice_particle", 0xf7e962b28980372d),
+    ("furnace", "forward_bsdf", 0xf7e962b28980372d),
     ("furnace", "depth_off_by_one", 0x108c73d3f75d7505),
     ("disk", "path_uniform", 0x572aa5164dc83b91),
     ("disk", "path_bsdf", 0x572aa5164dc83b91),

@@ -1,26 +1,30 @@
 //! A job's choice of the roulette threshold `t` of `q = min(1, β/t)`
 //! ([`super::ChosenThreshold`]): efficiency-aware roulette (Rath, Yazici, Slusallek et
 //! al., "EARS: Efficiency-Aware Russian Roulette and Splitting", SIGGRAPH 2022) with one
-//! job's statistics instead of a learned field. The efficiency of a job is `1/(V C)`,
-//! its relative variance per sample `V = Σⱼ s²ⱼ / Σⱼ μⱼ²` (the relative error the study
-//! reports) times its cost per sample `C`; EARS's optimum `q = β √(M₂ C / (V c))` (`M₂`,
-//! `c`: the second moment and cost of what a vertex's future adds) depends on the sensor
-//! as much as on the scene. A pinhole that a sixth of a particle's connections reach
-//! sees Bernoulli contributions whose variance roulette hardly adds to (`t ≈ 1` is best),
-//! an irradiance meter that every connection reaches sees nearly constant ones
-//! (`t ≈ 0.1`). So the candidates of [`THRESHOLD_CANDIDATES`] are run by pilots of
-//! [`TUNING_SAMPLES`] samples on the same stream (common random numbers: their
-//! differences are less noisy than each), from the largest `t` (the cheapest pilot)
-//! down, until two in a row do worse than the best so far (`V C` falls, then rises, as
-//! `t` falls: `V` falls and `C` grows); the one of least `V C` is kept.
+//! job's statistics instead of a learned field. The efficiency of a job is `1/(V C)`:
+//! its relative variance per sample `V = maxⱼ s²ⱼ/μⱼ²` (the hardest value's, as the
+//! study's relative standard error and the gate's per-value tests take it) times its
+//! cost per sample `C`. EARS's optimum `q = β √(M₂ C / (V c))` (`M₂`, `c`: the second
+//! moment and cost of what a vertex's future adds) depends on the sensor as much as on
+//! the scene. A pinhole that a sixth of a particle's connections reach sees Bernoulli
+//! contributions whose variance roulette hardly adds to (`t ≈ 1` is best), an
+//! irradiance meter that every connection reaches sees nearly constant ones (`t ≈ 0.1`).
+//! So the candidates of [`THRESHOLD_CANDIDATES`] are run by pilots of [`TUNING_SAMPLES`]
+//! samples on the same stream (common random numbers: their differences are less noisy
+//! than each), from the largest `t` (the cheapest pilot) down, until two in a row do
+//! worse than the best so far (`V C` falls, then rises, as `t` falls: `V` falls and `C`
+//! grows); the one of least `V C` is kept.
 //!
 //! The cost is counted, not timed: `C` is the paths a sample traces plus the vertices
-//! they scatter from, the work that roulette removes. So the choice depends on the seed alone, and is the same
-//! for every thread count and shard.
+//! they scatter from, the work that roulette removes. So the choice depends on the seed
+//! alone, and is the same for every thread count and shard. The pilots together scatter
+//! from at most [`TUNING_VERTICES`] vertices (a walk is cut there, and the search ends
+//! with the candidates it finished), and run only for sensors of at most
+//! [`TUNING_CELLS`] values, so a pilot costs at most about a second whatever the scene.
 
 use super::rules::Rules;
 use super::walk::Walk;
-use super::{DirectionSampler, RussianRoulette, Splats, ThresholdSurvival};
+use super::{DirectionSampler, RussianRoulette, Splats, ThresholdSurvival, TuningJob};
 use crate::runner::{Plan, Sampler};
 use crate::scene::bsdf::{Bsdf, BsdfSample, Transport};
 use crate::Generator;
@@ -34,14 +38,28 @@ pub const THRESHOLD_CANDIDATES: [f64; 9] = [1.0, 0.55, 0.3, 0.18, 0.1, 0.06, 0.0
 /// The search stops after this many candidates in a row worse than the best so far.
 const WORSE_IN_A_ROW: usize = 2;
 
-/// Samples the pilot runs per candidate (at most `9 × 4096` a job).
+/// Samples the pilot runs per candidate.
 pub const TUNING_SAMPLES: u64 = 4096;
 
+/// The vertices (paths started plus vertices scattered from) all of a job's pilots may
+/// visit together: 2²², about 0.5–1 CPU-s.
+pub const TUNING_VERTICES: u64 = 1 << 22;
+
+/// The most values (measurements × bounce terms) a sensor may have for its job to be
+/// tuned: each value's relative variance needs `TUNING_SAMPLES` samples of its own.
+pub const TUNING_CELLS: usize = 16;
+
 /// The estimator's own rules ([`super::rules::Exact`]), counting the vertices scattered
-/// from: the pilot's cost.
-#[derive(Default)]
+/// from (the pilot's cost), and ending every walk once `limit` is reached.
 pub(crate) struct Counting {
-    scattered: Cell<u64>,
+    visited: Cell<u64>,
+    limit: u64,
+}
+
+impl Counting {
+    fn over(&self) -> bool {
+        self.visited.get() >= self.limit
+    }
 }
 
 impl Rules for Counting {
@@ -54,7 +72,10 @@ impl Rules for Counting {
         u: DVec2,
         mode: Transport,
     ) -> Option<BsdfSample> {
-        self.scattered.set(self.scattered.get() + 1);
+        if self.over() {
+            return None;
+        }
+        self.visited.set(self.visited.get() + 1);
         directions.sample(bsdf, given, u, mode)
     }
 }
@@ -81,12 +102,43 @@ pub(crate) struct Pilot {
     pub measurements: usize,
     pub terms: usize,
     pub paths: usize,
-    pub seed: u64,
+    pub job: TuningJob,
 }
 
 impl Pilot {
-    /// The scores of the candidates tried, in the order tried (see the module).
-    pub fn scores<E>(
+    /// The threshold of least work (see the module), or why there is none.
+    pub fn choose<E>(
+        &self,
+        walk: &Walk,
+        build: impl Fn(Walk) -> E,
+        sample: impl Fn(&E, &Counting, &mut Generator, &mut Splats),
+    ) -> Result<f64, String> {
+        if self.job.sampler != Sampler::Pseudo {
+            return Err(format!(
+                "the pilot scores the variance of independent samples, which says nothing of the error under the {} sampler",
+                self.job.sampler.name()
+            ));
+        }
+        let cells = self.measurements * self.terms.max(1);
+        if cells > TUNING_CELLS {
+            return Err(format!(
+                "the pilot tunes sensors of at most {TUNING_CELLS} values and this one has {cells}"
+            ));
+        }
+        let scores = self.scores(walk, build, sample);
+        match best(&scores) {
+            Some(b) => Ok(b.threshold),
+            None if scores.is_empty() => Err(format!(
+                "the first candidate's walks went past the pilot's {TUNING_VERTICES} vertices"
+            )),
+            None => {
+                Err("every candidate's pilot saw only zeros, or values that are not finite".into())
+            }
+        }
+    }
+
+    /// The scores of the candidates finished, in the order tried.
+    fn scores<E>(
         &self,
         walk: &Walk,
         build: impl Fn(Walk) -> E,
@@ -94,8 +146,14 @@ impl Pilot {
     ) -> Vec<Score> {
         let mut scores: Vec<Score> = Vec::new();
         let mut worse = 0;
+        let mut spent = 0;
         for &threshold in &THRESHOLD_CANDIDATES {
-            let score = self.score(walk, threshold, &build, &sample);
+            let Some((score, visited)) =
+                self.score(walk, threshold, TUNING_VERTICES - spent, &build, &sample)
+            else {
+                break;
+            };
+            spent += visited;
             let improves = best(&scores).is_none_or(|b| score.work() < b.work());
             scores.push(score);
             worse = if improves { 0 } else { worse + 1 };
@@ -106,14 +164,16 @@ impl Pilot {
         scores
     }
 
-    /// One candidate's pilot: `walk` with `q = min(1, β/threshold)` from its start depth.
+    /// One candidate's pilot: `walk` with `q = min(1, β/threshold)` from its start
+    /// depth, and the vertices it visited; `None` if it would visit more than `budget`.
     fn score<E>(
         &self,
         walk: &Walk,
         threshold: f64,
+        budget: u64,
         build: &impl Fn(Walk) -> E,
         sample: &impl Fn(&E, &Counting, &mut Generator, &mut Splats),
-    ) -> Score {
+    ) -> Option<(Score, u64)> {
         let start_depth = walk
             .roulette
             .as_ref()
@@ -124,28 +184,48 @@ impl Pilot {
             ThresholdSurvival { threshold },
         ));
         let tracer = build(w);
-        let rules = Counting::default();
-        let plan = Plan::new(self.seed, TUNING_SAMPLES);
+        let rules = Counting {
+            visited: Cell::new(0),
+            limit: budget,
+        };
+        let plan = Plan::new(self.job.seed, TUNING_SAMPLES);
         let mut splats = Splats::new(self.measurements, self.terms);
         for b in 0..plan.batch_count() {
             let mut rng = Generator::for_batch(Sampler::Pseudo, &plan, b);
             for _ in 0..plan.batch_len(b) {
+                rules.visited.set(rules.visited.get() + self.paths as u64);
+                if rules.over() {
+                    return None;
+                }
                 splats.begin();
                 rng.next_sample();
                 sample(&tracer, &rules, &mut rng, &mut splats);
                 splats.end();
             }
         }
-        let cells = splats.finish();
-        let spread: f64 = cells.iter().map(|a| a.variance()).sum();
-        let level: f64 = cells.iter().map(|a| a.mean() * a.mean()).sum();
-        let broken = cells.iter().any(|a| a.non_finite() > 0);
-        let vertices = self.paths as f64 * TUNING_SAMPLES as f64 + rules.scattered.get() as f64;
-        Score {
-            threshold,
-            relative_variance: if broken { f64::NAN } else { spread / level },
-            cost: vertices / TUNING_SAMPLES as f64,
+        if rules.over() {
+            // A walk was cut at the limit: its sample is not the estimator's.
+            return None;
         }
+        let cells = splats.finish();
+        let broken = cells.iter().any(|a| a.non_finite() > 0);
+        let relative_variance = cells
+            .iter()
+            .filter(|a| a.mean() != 0.0)
+            .map(|a| a.variance() / (a.mean() * a.mean()))
+            .fold(None, |m: Option<f64>, v| Some(m.map_or(v, |m| m.max(v))));
+        let visited = rules.visited.get();
+        Some((
+            Score {
+                threshold,
+                relative_variance: match relative_variance {
+                    Some(v) if !broken => v,
+                    _ => f64::NAN,
+                },
+                cost: visited as f64 / TUNING_SAMPLES as f64,
+            },
+            visited,
+        ))
     }
 }
 
@@ -167,7 +247,9 @@ pub(crate) fn best(scores: &[Score]) -> Option<Score> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::estimators::{ChosenThreshold, Estimator, ParticleTracer, PathTracer, SurvivalRule};
+    use crate::estimators::{
+        ChosenThreshold, Estimator, ParticleTracer, PathTracer, SurvivalRule, Tuned,
+    };
     use crate::scene::named::{furnace_sphere, AnalyticScene};
     use crate::scene::PrimitiveId;
     use crate::sensors::{IrradianceMeter, PinholeCamera, Sensor};
@@ -177,16 +259,33 @@ mod tests {
         Some(RussianRoulette::new(1, ChosenThreshold::UNCHOSEN))
     }
 
-    fn chosen(name: &str) -> f64 {
+    const JOB: TuningJob = TuningJob {
+        seed: 7,
+        sampler: Sampler::Pseudo,
+    };
+
+    fn chosen(t: Tuned) -> f64 {
+        let Tuned::Chosen(e) = t else {
+            panic!("nothing chosen")
+        };
+        let name = e.name();
         let rest = name.split("β/").nth(1).expect("a threshold in the name");
         rest[..rest.find(')').unwrap()].parse().unwrap()
+    }
+
+    fn kept(t: Tuned) -> String {
+        match t {
+            Tuned::Kept(why) => why,
+            Tuned::Chosen(e) => panic!("chose {}", e.name()),
+            Tuned::Nothing => panic!("nothing to choose"),
+        }
     }
 
     /// The choice follows the sensor (the module's example): light tracing through a
     /// pinhole that a sixth of the connections reach keeps roulette's variance cheap
     /// (`t ≥ 0.55`), an irradiance meter on the whole sphere does not (`t ≤ 0.1`); the
-    /// path tracer in this furnace (NEE's estimate nearly constant per vertex) goes
-    /// deep. The same seed makes the same choice.
+    /// path tracer in this furnace (NEE's estimate nearly constant per vertex) goes as
+    /// deep as the candidates go. The same seed makes the same choice.
     #[test]
     fn the_pilot_chooses_by_the_sensor() {
         let f = furnace_sphere(1.0, 1.0, 0.5).unwrap();
@@ -195,12 +294,12 @@ mod tests {
             PinholeCamera::new(DVec3::ZERO, DVec3::Z, DVec3::Y, 90f64.to_radians(), 1, 1).unwrap();
         let meter = IrradianceMeter::whole(scene, PrimitiveId(0)).unwrap();
         let lt = ParticleTracer::connect().with_roulette(efficient());
-        let t = |e: &dyn Estimator, s: &dyn Sensor| chosen(&e.tuned(scene, s, 7).unwrap().name());
+        let t = |e: &dyn Estimator, s: &dyn Sensor| chosen(e.tuned(scene, s, JOB));
         assert!(t(&lt, &pinhole) >= 0.55, "{}", t(&lt, &pinhole));
         assert!(t(&lt, &meter) <= 0.1, "{}", t(&lt, &meter));
         assert_eq!(t(&lt, &pinhole), t(&lt, &pinhole));
         let pt = PathTracer::nee().with_roulette(efficient());
-        assert!(t(&pt, &pinhole) <= 0.03, "{}", t(&pt, &pinhole));
+        assert_eq!(t(&pt, &pinhole), 0.003);
     }
 
     /// A fixed rule has nothing to choose; an estimator outside a job runs at `t = 0.1`.
@@ -208,15 +307,35 @@ mod tests {
     fn only_a_rule_that_asks_is_tuned() {
         let f = furnace_sphere(1.0, 1.0, 0.5).unwrap();
         let meter = IrradianceMeter::whole(f.scene(), PrimitiveId(0)).unwrap();
-        assert!(PathTracer::nee().tuned(f.scene(), &meter, 7).is_none());
-        assert!(ParticleTracer::connect()
-            .with_roulette(None)
-            .with_max_depth(Some(3))
-            .tuned(f.scene(), &meter, 7)
-            .is_none());
+        assert!(matches!(
+            PathTracer::nee().tuned(f.scene(), &meter, JOB),
+            Tuned::Nothing
+        ));
         let r = ChosenThreshold::UNCHOSEN;
-        assert!(r.chosen_per_job());
+        assert!(r.chosen_per_job() && !r.is_chosen());
         assert_eq!(r.survival(0.05, 2), 0.5);
+    }
+
+    /// Where the pilot cannot judge, it says why and keeps the default: under the Sobol
+    /// sampler, for a sensor of more than 16 values, and where the first candidate's
+    /// walks would go past the pilot's vertices (ρ = 0.999 999: about 1 250 bounces a
+    /// path at t = 1).
+    #[test]
+    fn the_pilot_keeps_the_default_where_it_cannot_judge() {
+        let f = furnace_sphere(1.0, 1.0, 0.5).unwrap();
+        let meter = IrradianceMeter::whole(f.scene(), PrimitiveId(0)).unwrap();
+        let pt = PathTracer::nee().with_roulette(efficient());
+        let sobol = TuningJob {
+            sampler: Sampler::Sobol,
+            ..JOB
+        };
+        assert!(kept(pt.tuned(f.scene(), &meter, sobol)).contains("sobol"));
+        let camera = PinholeCamera::new(DVec3::ZERO, DVec3::Z, DVec3::Y, 1.0, 8, 8).unwrap();
+        assert!(kept(pt.tuned(f.scene(), &camera, JOB)).contains("at most 16 values"));
+        let deep = furnace_sphere(1.0, 1.0, 0.999_999).unwrap();
+        let meter = IrradianceMeter::whole(deep.scene(), PrimitiveId(0)).unwrap();
+        let why = kept(pt.tuned(deep.scene(), &meter, JOB));
+        assert!(why.contains("vertices"), "{why}");
     }
 
     /// Scores: least work wins, ties go to the cheaper, non-finite scores never win.

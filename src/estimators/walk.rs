@@ -15,7 +15,7 @@ use super::mis::Heuristic;
 use super::options::Skips;
 use super::roulette::{ChosenThreshold, RussianRoulette, SurvivalRule};
 use super::rules::Rules;
-use super::tuning::{self, Counting, Pilot};
+use super::tuning::{Counting, Pilot};
 use super::Splats;
 use crate::scene::Scene;
 use crate::Generator;
@@ -89,25 +89,23 @@ impl Walk {
 
     /// This walk with its roulette threshold chosen for a job by `pilot` (see
     /// [`tuning`]), the candidates' walks made tracers by `build` and sampled by
-    /// `sample`; `None` when its rule has nothing to choose, or no pilot gave a finite
-    /// score (the default threshold then stays).
+    /// `sample`: `None` when its rule has nothing to choose, `Err` with why the pilot
+    /// could not (the default threshold then stays).
     pub(crate) fn tuned<E>(
         &self,
         pilot: &Pilot,
         build: impl Fn(Walk) -> E,
         sample: impl Fn(&E, &Counting, &mut Generator, &mut Splats),
-    ) -> Option<Walk> {
+    ) -> Option<Result<Walk, String>> {
         let rr = self.roulette.as_ref().filter(|r| r.rule.chosen_per_job())?;
-        let best = tuning::best(&pilot.scores(self, build, sample))?;
-        let mut walk = self.clone();
-        walk.roulette = Some(RussianRoulette::new(
-            rr.start_depth,
-            ChosenThreshold {
-                threshold: best.threshold,
-                chosen: true,
-            },
-        ));
-        Some(walk)
+        Some(pilot.choose(self, build, sample).map(|t| {
+            let mut walk = self.clone();
+            walk.roulette = Some(RussianRoulette::new(
+                rr.start_depth,
+                ChosenThreshold::chosen(t),
+            ));
+            walk
+        }))
     }
 
     pub(crate) fn describe(&self) -> String {

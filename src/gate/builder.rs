@@ -17,6 +17,7 @@ use crate::runner::{Plan, Sampler};
 use crate::scene::named::AnalyticScene;
 use crate::scene::Scene;
 use crate::sensors::{ClosedFormError, Sensor};
+use crate::study::tune;
 
 /// A gate under construction; see the module docs. Defaults: relative bias 0.005,
 /// family-wise α = 1e-4, power 0.9, seed 1, pilot of 20 000 samples, at most 10⁷ samples.
@@ -149,9 +150,12 @@ impl<'a> Gate<'a> {
         }
     }
 
-    /// Plans the budget and runs the gate (a not-applicable estimator gets its verdict
-    /// without a pilot).
+    /// Tunes the estimator (its free choices, e.g. a roulette threshold chosen per job:
+    /// [`crate::study::tune`], on a stream of its own), plans the budget and runs the
+    /// gate (a not-applicable estimator gets its verdict without a pilot).
     pub fn check(&self, estimator: &dyn Estimator) -> Result<GateReport, GateError> {
+        let tuned = tune(self.scene, self.sensor, estimator, self.seed, self.sampler);
+        let estimator = tuned.estimator(estimator);
         let config = if estimator.applies(self.scene, self.sensor).applies() {
             self.plan(estimator)?.config
         } else {
@@ -189,6 +193,11 @@ impl<'a> Gate<'a> {
     /// `a` against `b` by Welch's test (the closed forms are not used), with the budget
     /// planned for the difference ([`plan_comparison`]) unless fixed.
     pub fn compare(&self, a: &dyn Estimator, b: &dyn Estimator) -> Result<Comparison, GateError> {
+        // A comparison samples pseudo-random numbers, b on a stream of its own.
+        let tuned_a = tune(self.scene, self.sensor, a, self.seed, Sampler::Pseudo);
+        let second = crate::runner::seed::second(self.seed);
+        let tuned_b = tune(self.scene, self.sensor, b, second, Sampler::Pseudo);
+        let (a, b) = (tuned_a.estimator(a), tuned_b.estimator(b));
         let both = a.applies(self.scene, self.sensor).applies()
             && b.applies(self.scene, self.sensor).applies();
         match (self.samples, both) {

@@ -86,8 +86,9 @@ pub struct CaseOutcome {
     /// `1/(σ² t)`, `t` the CPU time per sample.
     pub efficiency: Option<f64>,
     /// CPU time of the pilot that tuned the estimator for this job (its roulette
-    /// threshold, [`crate::estimators::ChosenThreshold`]): a one-off cost, in neither
-    /// `thread_seconds` nor `time_per_sample`. Absent when nothing was tuned.
+    /// threshold, [`crate::estimators::ChosenThreshold`]), summed over the shards that
+    /// ran it: a one-off cost, in none of `seconds`, `thread_seconds`, `time_per_sample`
+    /// and `efficiency`. Absent when there was nothing to tune.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub tuning_seconds: Option<f64>,
     /// The pooled moments of measurement 0 (what `furnace bench` tracks across commits:
@@ -219,11 +220,7 @@ impl CaseOutcome {
         out.diagnostics = est.diagnostics.iter().map(|d| d.to_string()).collect();
         if let Some(t) = &sampled.tuning {
             out.tuning_seconds = Some(t.seconds);
-            out.diagnostics.push(format!(
-                "sampled as the job's pilot tuned it ({} samples per candidate; its CPU time is `tuning_seconds`, not in the time per sample): {}",
-                crate::estimators::TUNING_SAMPLES,
-                t.estimator
-            ));
+            out.diagnostics.push(t.note.clone());
         }
         if pooled.misplaced > 0 {
             out.diagnostics.push(format!(

@@ -57,9 +57,9 @@ pub fn pilot(seed: u64) -> u64 {
     seed ^ 0x9110_7000_0000_0001
 }
 
-/// The seed of the pilot that makes an estimator's free choices for a job
-/// ([`crate::estimators::Estimator::tuned`]): a stream of its own, so the job's samples
-/// stay independent of the choice.
+/// The seed of the pilot that makes an estimator's free choices for a job (its roulette
+/// threshold, say): a stream of its own, so the job's samples stay independent of the
+/// choice.
 pub fn tuning(seed: u64) -> u64 {
     mix(seed ^ 0x70E5_7000_0000_0007)
 }

@@ -11,14 +11,13 @@
 use super::clock::cpu_timed;
 use super::{next_round, JobPlan, Stopped, StudyError};
 use crate::estimators::{sample_batch_until, BatchRecord, BatchTally, Estimate, Estimator};
-use crate::runner::seed;
 use crate::runner::{self, RunError, Sampler, Tally};
 use crate::scene::Scene;
 use crate::sensors::Sensor;
 use crate::stats::Accumulator;
 use serde::{Deserialize, Serialize};
-use std::sync::Arc;
 
+use super::tune::Tuning;
 use super::Job;
 
 /// Relative errors at or below this are rounding: the estimator is exact.
@@ -55,8 +54,7 @@ impl CurvePoint {
 
 /// Where a job's batches come from.
 pub trait Source {
-    /// What the job's tuning pilot chose ([`Estimator::tuned`]); `None`: the estimator
-    /// samples as the job has it.
+    /// What the job's tuning pilot did ([`super::tune`]); `None`: there was none.
     fn tuning(&self) -> Option<Tuning> {
         None
     }
@@ -73,17 +71,14 @@ pub trait Source {
 }
 
 /// Samples the batches on the current rayon pool, each timed by the CPU time of the
-/// thread that sampled it ([`cpu_timed`]), with the job's estimator as its pilot tuned
-/// it ([`Estimator::tuned`], from [`seed::tuning`] of the job's seed: the same choice for
-/// every thread count and shard).
+/// thread that sampled it ([`cpu_timed`]).
 pub struct Live<'a> {
     pub scene: &'a Scene,
     pub sensor: &'a dyn Sensor,
     pub estimator: &'a dyn Estimator,
-    /// The job's estimator with its free choices made, if it has any.
-    pub tuned: Option<Arc<dyn Estimator>>,
-    /// The tuning pilot's CPU time (0 without one).
-    pub tuning_seconds: f64,
+    /// What the job's tuning pilot did ([`super::tune`]), for the report: the job's
+    /// estimator is already the tuned one.
+    pub tuning: Option<Tuning>,
     /// Checked between groups of batches: `true` stops the round.
     pub stop: &'a (dyn Fn() -> bool + Sync),
     /// Told the sample count of every finished batch.
@@ -91,24 +86,12 @@ pub struct Live<'a> {
 }
 
 impl<'a> Live<'a> {
-    /// The job's source; runs the estimator's tuning pilot if the job applies.
     pub fn new(job: &Job<'a>) -> Self {
-        let (tuned, tuning_seconds) = cpu_timed(|| {
-            job.applicability()
-                .applies()
-                .then(|| {
-                    job.estimator
-                        .tuned(job.scene, job.sensor, seed::tuning(job.seed))
-                })
-                .flatten()
-                .map(Arc::from)
-        });
         Self {
             scene: job.scene,
             sensor: job.sensor,
             estimator: job.estimator,
-            tuned,
-            tuning_seconds,
+            tuning: None,
             stop: &|| false,
             sampled: &|_| {},
         }
@@ -123,19 +106,9 @@ impl<'a> Live<'a> {
     }
 }
 
-impl Live<'_> {
-    /// The estimator that samples: the tuned one, or the job's.
-    fn sampling(&self) -> &dyn Estimator {
-        self.tuned.as_deref().unwrap_or(self.estimator)
-    }
-}
-
 impl Source for Live<'_> {
     fn tuning(&self) -> Option<Tuning> {
-        self.tuned.as_ref().map(|e| Tuning {
-            estimator: e.name(),
-            seconds: self.tuning_seconds,
-        })
+        self.tuning.clone()
     }
 
     fn round(
@@ -161,7 +134,7 @@ impl Source for Live<'_> {
                     sample_batch_until(
                         self.scene,
                         self.sensor,
-                        self.sampling(),
+                        self.estimator,
                         &plan.replica(r),
                         plan.sampler,
                         b,
@@ -323,14 +296,6 @@ fn replica_means(replicas: &[Replica]) -> Vec<Accumulator> {
 /// for the check that the replicas' variances agree.
 pub const REPLICA_CHECK_VALUES: usize = 16;
 
-/// A job's tuning pilot ([`Estimator::tuned`]): the estimator it made, by name, and its
-/// CPU time (a one-off cost, outside the per-sample times).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Tuning {
-    pub estimator: String,
-    pub seconds: f64,
-}
-
 /// What the engine sampled for a job.
 #[derive(Clone, Debug)]
 pub struct Sampled {
@@ -356,10 +321,7 @@ impl Sampled {
     pub fn estimate(&self, job: &Job) -> Option<Estimate> {
         let pooled = self.pooled.as_ref()?;
         Some(Estimate {
-            estimator: self
-                .tuning
-                .as_ref()
-                .map_or_else(|| job.estimator.name(), |t| t.estimator.clone()),
+            estimator: job.estimator.name(),
             sensor: job.sensor.name(),
             terms: job.estimator.terms().max(1),
             values: pooled.values.clone(),

@@ -21,6 +21,7 @@ mod engine;
 mod job;
 mod plan;
 mod schedule;
+mod tune;
 
 pub(crate) use budget::plan_job_bias;
 pub use budget::{
@@ -29,10 +30,11 @@ pub use budget::{
 };
 pub use clock::{cpu_timed, thread_cpu_seconds};
 pub use cost::{forecast, CostForecast, PROBE_SAMPLES, PROBE_SECONDS};
-pub use engine::{drive, CurvePoint, Live, Recorded, Sampled, Source, Tuning, ROUNDING};
+pub use engine::{drive, CurvePoint, Live, Recorded, Sampled, Source, ROUNDING};
 pub use job::Job;
 pub use plan::{JobPlan, Streams};
 pub use schedule::{next_round, relative_std_error, Stopped};
+pub use tune::{tune, tune_job, TunedEstimator, Tuning};
 
 use crate::estimators::EstimateError;
 use crate::runner::RunError;

@@ -9,7 +9,7 @@ use crate::estimators::Applicability;
 use crate::gate::{apply_family, CaseOutcome, FamilyStatement, JobLabels, RunFamily};
 use crate::runner::{seed, Shard};
 use crate::study::{
-    drive, forecast, CostForecast, Job, JobPlan, Live, Source, Stopped, StudyError,
+    drive, forecast, tune_job, CostForecast, Job, JobPlan, Live, Source, Stopped, StudyError,
 };
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
@@ -167,18 +167,18 @@ impl<'s> SuiteJob<'s> {
     /// any sample.
     pub fn conclude(
         &self,
+        job: &Job,
         plan: &JobPlan,
         source: &mut dyn Source,
         clock: &dyn Fn() -> f64,
     ) -> Result<Option<CaseOutcome>, StudyError> {
-        let job = self.job();
-        let sampled = drive(&job, plan, source, clock)?;
+        let sampled = drive(job, plan, source, clock)?;
         if sampled.stopped == Stopped::Interrupted && sampled.samples == 0 {
             return Ok(None);
         }
         Ok(Some(CaseOutcome::judged(
             &self.labels,
-            &job,
+            job,
             plan,
             &sampled,
             &self.case.spec.sensitivity(),
@@ -218,7 +218,10 @@ pub fn run_suite(
         let outcome = match &sj.applicability {
             Applicability::NotApplicable { reason } => sj.not_applicable(reason.clone()),
             Applicability::Applies => {
-                let job = sj.job();
+                // Tuned first: the budget, the forecast and the samples are all the
+                // tuned estimator's, and a wall-time budget's clock starts after.
+                let tuned = tune_job(&sj.job());
+                let job = tuned.job(sj.job());
                 let plan = job.plan()?;
                 observer.job_forecast(&sj.name, &forecast(&job, &plan));
                 observer.job_started(&sj.name, plan.cap());
@@ -227,9 +230,10 @@ pub fn run_suite(
                 let mut source = Live {
                     stop: &stop,
                     sampled: &sampled,
+                    tuning: tuned.tuning.clone(),
                     ..Live::new(&job)
                 };
-                let outcome = sj.conclude(&plan, &mut source, &clock)?;
+                let outcome = sj.conclude(&job, &plan, &mut source, &clock)?;
                 if stop() {
                     run.interrupted = true;
                 }

@@ -7,8 +7,8 @@ use super::resolve::ResolvedSuite;
 use super::run::{jobs, Observer, RunOptions, SuiteRun, SuiteRunError};
 use crate::estimators::{Applicability, BatchRecord};
 use crate::runner::{RunError, Shard};
+use crate::study::{tune_job, Recorded, StudyError, Tuning};
 use crate::study::{Live, Source};
-use crate::study::{Recorded, StudyError, Tuning};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 use std::sync::atomic::Ordering;
@@ -350,19 +350,23 @@ pub fn merge_named_shards(
             job: sj.name.clone(),
             source,
         };
-        let plan = sj.job().plan().map_err(study_error)?;
-        let values = sj.job().expected.len();
-        let mut parts: Vec<&ShardJob> = Vec::new();
+        // The merge tunes the job as its shards did (the plan of a bias budget is the
+        // tuned estimator's), and every shard must have made the same choice.
+        let tuned = tune_job(&sj.job());
+        let job = tuned.job(sj.job());
+        let plan = job.plan().map_err(study_error)?;
+        let values = job.expected.len();
+        let mut parts: Vec<(&String, &ShardJob)> = Vec::new();
         for (name, f) in &shards {
             for j in f.jobs.iter().filter(|j| {
                 (j.case, j.sensor, j.estimator) == (sj.key.case, sj.key.sensor, sj.key.estimator)
             }) {
                 check_part(name, &sj.name, j, &plan, f.shard, values)?;
-                parts.push(j);
+                parts.push((name, j));
             }
         }
         let mut replicas: Vec<Vec<BatchRecord>> = vec![Vec::new(); plan.replicas as usize];
-        for part in &parts {
+        for (_, part) in &parts {
             for (r, batches) in part.replicas.iter().enumerate() {
                 replicas[r].extend(batches.iter().cloned());
             }
@@ -387,21 +391,31 @@ pub fn merge_named_shards(
             }
         }
         let no_clock = || 0.0;
+        let note = |t: &Option<Tuning>| t.as_ref().map(|t| t.note.clone());
+        if let Some((name, _)) = parts
+            .iter()
+            .find(|(_, p)| note(&p.tuning) != note(&tuned.tuning))
+        {
+            return Err(MergeError::Mismatch(format!(
+                "{name}: job {} was tuned differently from how this furnace tunes it (a shard of another build?); run it again",
+                sj.name
+            )));
+        }
         // Every shard ran the job's pilot: the same choice, paid once each.
-        let tuning = parts.iter().find_map(|p| p.tuning.clone()).map(|t| Tuning {
+        let tuning = tuned.tuning.clone().map(|t| Tuning {
             seconds: parts
                 .iter()
-                .filter_map(|p| p.tuning.as_ref())
+                .filter_map(|(_, p)| p.tuning.as_ref())
                 .map(|t| t.seconds)
                 .sum(),
             ..t
         });
         let mut source = Recorded { replicas, tuning };
         let mut outcome = sj
-            .conclude(&plan, &mut source, &no_clock)
+            .conclude(&job, &plan, &mut source, &no_clock)
             .map_err(study_error)?
             .expect("recorded batches are never interrupted");
-        outcome.seconds = parts.iter().map(|p| p.seconds).sum();
+        outcome.seconds = parts.iter().map(|(_, p)| p.seconds).sum();
         run.outcomes.push(outcome);
     }
     run.conclude(family.or(suite.suite.family))
@@ -432,7 +446,8 @@ pub fn run_shard(
         if !sj.applicability.applies() {
             continue;
         }
-        let job = sj.job();
+        let tuned = tune_job(&sj.job());
+        let job = tuned.job(sj.job());
         let plan = job.plan()?;
         let range = plan
             .replica(0)
@@ -447,6 +462,7 @@ pub fn run_shard(
         let mut source = Live {
             stop: &stop,
             sampled: &sampled,
+            tuning: tuned.tuning.clone(),
             ..Live::new(&job)
         };
         let complete = source.round(&plan, range.start, range.end, &mut |r, rec| {

@@ -72,7 +72,7 @@ fn outcomes(suite: &ResolvedSuite, seed: u64) -> Vec<CaseOutcome> {
         .map(|sj| {
             let job = sj.job();
             let plan = job.plan().unwrap();
-            sj.conclude(&plan, &mut Live::new(&job), &|| 0.0)
+            sj.conclude(&job, &plan, &mut Live::new(&job), &|| 0.0)
                 .unwrap()
                 .unwrap()
         })

@@ -15,7 +15,7 @@ pub use slowdown::Slowdown;
 
 use super::directions::DirectionSampler;
 use super::estimate::Diagnostic;
-use super::estimator::{Applicability, Estimator};
+use super::estimator::{Applicability, Estimator, Tuned, TuningJob};
 use super::mis::Heuristic;
 use super::rules::Rules;
 use super::splats::Splats;
@@ -40,7 +40,12 @@ mod sealed {
             out: &mut Splats,
         );
         /// The walk with its free choices made for a job ([`Estimator::tuned`]).
-        fn tuned_for(&self, scene: &Scene, sensor: &dyn Sensor, seed: u64) -> Option<Self>
+        fn tuned_for(
+            &self,
+            scene: &Scene,
+            sensor: &dyn Sensor,
+            job: TuningJob,
+        ) -> Option<Result<Self, String>>
         where
             Self: Sized;
     }
@@ -61,8 +66,13 @@ impl sealed::Walker for PathTracer {
     ) {
         PathTracer::sample_by(self, rules, scene, sensor, rng, out)
     }
-    fn tuned_for(&self, scene: &Scene, sensor: &dyn Sensor, seed: u64) -> Option<Self> {
-        PathTracer::tuned_for(self, scene, sensor, seed)
+    fn tuned_for(
+        &self,
+        scene: &Scene,
+        sensor: &dyn Sensor,
+        job: TuningJob,
+    ) -> Option<Result<Self, String>> {
+        PathTracer::tuned_for(self, scene, sensor, job)
     }
 }
 impl Traced for PathTracer {}
@@ -78,8 +88,13 @@ impl sealed::Walker for ParticleTracer {
     ) {
         ParticleTracer::sample_by(self, rules, scene, sensor, rng, out)
     }
-    fn tuned_for(&self, scene: &Scene, sensor: &dyn Sensor, seed: u64) -> Option<Self> {
-        ParticleTracer::tuned_for(self, scene, sensor, seed)
+    fn tuned_for(
+        &self,
+        scene: &Scene,
+        sensor: &dyn Sensor,
+        job: TuningJob,
+    ) -> Option<Result<Self, String>> {
+        ParticleTracer::tuned_for(self, scene, sensor, job)
     }
 }
 impl Traced for ParticleTracer {}
@@ -149,11 +164,15 @@ macro_rules! planted {
             }
             /// The base tuned as it would be alone (its pilot runs the exact rules), the
             /// defect kept.
-            fn tuned(&self, scene: &Scene, sensor: &dyn Sensor, seed: u64) -> Option<Box<dyn Estimator>> {
-                let inner = sealed::Walker::tuned_for(&self.inner, scene, sensor, seed)?;
-                let mut me = self.clone();
-                me.inner = inner;
-                Some(Box::new(me))
+            fn tuned(&self, scene: &Scene, sensor: &dyn Sensor, job: TuningJob) -> Tuned {
+                let tuned = sealed::Walker::tuned_for(&self.inner, scene, sensor, job);
+                Tuned::from(tuned.map(|t| {
+                    t.map(|inner| {
+                        let mut me = self.clone();
+                        me.inner = inner;
+                        me
+                    })
+                }))
             }
             fn planted(&self) -> Option<PlantedBug> {
                 let $me = self;

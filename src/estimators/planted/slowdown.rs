@@ -7,7 +7,7 @@
 //! by `factor` (and the efficiency `1/(σ² t)` falls by it).
 
 use super::super::estimate::Diagnostic;
-use super::super::estimator::{Applicability, Estimator};
+use super::super::estimator::{Applicability, Estimator, Tuned, TuningJob};
 use super::super::splats::Splats;
 use super::super::PathTracer;
 use super::PlantedBug;
@@ -93,6 +93,13 @@ impl<T: Estimator> Estimator for Slowdown<T> {
     }
     fn diagnostics(&self, scene: &Scene, sensor: &dyn Sensor) -> Vec<Diagnostic> {
         self.inner.diagnostics(scene, sensor)
+    }
+    /// The base tuned as it would be alone, slowed as before.
+    fn tuned(&self, scene: &Scene, sensor: &dyn Sensor, job: TuningJob) -> Tuned {
+        let factor = self.factor;
+        self.inner
+            .tuned(scene, sensor, job)
+            .map(|inner| Box::new(Slowdown { inner, factor }))
     }
     fn planted(&self) -> Option<PlantedBug> {
         Some(PlantedBug::Slowdown {
