@@ -622,7 +622,7 @@ fn an_edited_or_foreign_shard_file_is_refused_naming_its_path() {
     // a furnace shard file").
     std::fs::write(
         dir.join(p1).join("shard.json"),
-        good.replace("\"furnace-shard-2\"", "\"furnace-shard-0\""),
+        good.replace("\"furnace-shard-3\"", "\"furnace-shard-0\""),
     )
     .unwrap();
     let o = furnace(&dir, &["merge", p0, p1]);

@@ -33,6 +33,9 @@ pub enum Diagnostic {
         /// Emitter–surface pairs that meet.
         pairs: usize,
     },
+    /// What the job's tuning pilot did (the estimator it sampled, or why it kept the
+    /// defaults): a note, not a warning.
+    Tuning { note: String },
 }
 
 impl Diagnostic {
@@ -62,6 +65,7 @@ impl fmt::Display for Diagnostic {
                 f,
                 "next-event estimation sampling by area emitters that touch a scattering surface ({pairs} emitter–surface pairs: at an edge, or face to face): from a point at distance d of the contact the contribution's second moment grows as 1/d², so the variance is infinite (sample the emitters by solid angle, or combine with BSDF sampling by MIS)"
             ),
+            Diagnostic::Tuning { note } => f.write_str(note),
         }
     }
 }

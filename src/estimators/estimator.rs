@@ -76,9 +76,10 @@ pub trait Estimator: Send + Sync {
     }
 
     /// This estimator with its free choices made for `scene` and `sensor` by a pilot on
-    /// `job`'s stream (e.g. a roulette threshold, [`super::ChosenThreshold`]); the suite
-    /// and the gate ask once a job, before they plan or sample it. [`Tuned::Nothing`]
-    /// (the default): nothing to choose.
+    /// `job`'s stream (e.g. a roulette threshold, [`super::ChosenThreshold`]). Suites and
+    /// `Gate::check` ask once a job, before they plan or sample it; the gate's free
+    /// functions (`check_estimator`, `plan_for_bias`, …) sample an estimator as given.
+    /// [`Tuned::Nothing`] (the default): nothing to choose.
     fn tuned(&self, _scene: &Scene, _sensor: &dyn Sensor, _job: TuningJob) -> Tuned {
         Tuned::Nothing
     }

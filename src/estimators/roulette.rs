@@ -104,6 +104,8 @@ pub struct ChosenThreshold {
     threshold: f64,
     /// Whether a pilot chose it (`false`: the default, waiting for a job's pilot).
     chosen: bool,
+    /// After how many candidates the pilots' vertex budget stopped the search, if it did.
+    cut_after: Option<usize>,
 }
 
 impl ChosenThreshold {
@@ -111,14 +113,17 @@ impl ChosenThreshold {
     pub const UNCHOSEN: ChosenThreshold = ChosenThreshold {
         threshold: RussianRoulette::DEFAULT_THRESHOLD,
         chosen: false,
+        cut_after: None,
     };
 
-    /// The rule a pilot chose, `t` one of [`super::THRESHOLD_CANDIDATES`].
-    pub(crate) fn chosen(threshold: f64) -> Self {
+    /// The rule a pilot chose, `t` one of [`super::THRESHOLD_CANDIDATES`], the search
+    /// cut short by the pilots' vertex budget after `cut_after` candidates, if it was.
+    pub(crate) fn chosen(threshold: f64, cut_after: Option<usize>) -> Self {
         debug_assert!(threshold > 0.0 && threshold <= 1.0);
         ChosenThreshold {
             threshold,
             chosen: true,
+            cut_after,
         }
     }
 
@@ -150,8 +155,11 @@ impl SurvivalRule for ChosenThreshold {
     }
     fn name(&self) -> String {
         if self.chosen {
+            let cut = self.cut_after.map_or(String::new(), |k| {
+                format!(" (of the first {k} candidates: the pilots' vertex budget ran out)")
+            });
             format!(
-                "q = min(1, β/{}), the threshold chosen for this job by a pilot",
+                "q = min(1, β/{}), the threshold chosen for this job by a pilot{cut}",
                 self.threshold
             )
         } else {

@@ -19,8 +19,10 @@
 //! they scatter from, the work that roulette removes. So the choice depends on the seed
 //! alone, and is the same for every thread count and shard. The pilots together scatter
 //! from at most [`TUNING_VERTICES`] vertices (a walk is cut there, and the search ends
-//! with the candidates it finished), and run only for sensors of at most
-//! [`TUNING_CELLS`] values, so a pilot costs at most about a second whatever the scene.
+//! with the candidates it finished, if at least two, and says so), and run only for
+//! sensors of at most [`TUNING_CELLS`] values: 0.5–1 CPU-s at most in the analytic
+//! scenes (vertices are counted, not rays: a scene of costlier rays costs more). The
+//! pilots do not answer Ctrl-C; the job's sampling does.
 
 use super::rules::Rules;
 use super::walk::Walk;
@@ -80,6 +82,14 @@ impl Rules for Counting {
     }
 }
 
+/// What the pilots chose: the threshold, and after how many candidates the vertex budget
+/// stopped the search, if it did.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Choice {
+    pub threshold: f64,
+    pub cut_after: Option<usize>,
+}
+
 /// One candidate's pilot: relative variance per sample, cost per sample.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Score {
@@ -112,7 +122,7 @@ impl Pilot {
         walk: &Walk,
         build: impl Fn(Walk) -> E,
         sample: impl Fn(&E, &Counting, &mut Generator, &mut Splats),
-    ) -> Result<f64, String> {
+    ) -> Result<Choice, String> {
         if self.job.sampler != Sampler::Pseudo {
             return Err(format!(
                 "the pilot scores the variance of independent samples, which says nothing of the error under the {} sampler",
@@ -125,25 +135,32 @@ impl Pilot {
                 "the pilot tunes sensors of at most {TUNING_CELLS} values and this one has {cells}"
             ));
         }
-        let scores = self.scores(walk, build, sample);
+        let (scores, cut) = self.scores(walk, build, sample);
+        if cut && scores.len() < 2 {
+            return Err(format!(
+                "the pilots' walks went past their {TUNING_VERTICES} vertices after {} candidate(s), too few to compare",
+                scores.len()
+            ));
+        }
         match best(&scores) {
-            Some(b) => Ok(b.threshold),
-            None if scores.is_empty() => Err(format!(
-                "the first candidate's walks went past the pilot's {TUNING_VERTICES} vertices"
-            )),
+            Some(b) => Ok(Choice {
+                threshold: b.threshold,
+                cut_after: cut.then_some(scores.len()),
+            }),
             None => {
                 Err("every candidate's pilot saw only zeros, or values that are not finite".into())
             }
         }
     }
 
-    /// The scores of the candidates finished, in the order tried.
+    /// The scores of the candidates finished, in the order tried, and whether the
+    /// vertex budget cut the search short.
     fn scores<E>(
         &self,
         walk: &Walk,
         build: impl Fn(Walk) -> E,
         sample: impl Fn(&E, &Counting, &mut Generator, &mut Splats),
-    ) -> Vec<Score> {
+    ) -> (Vec<Score>, bool) {
         let mut scores: Vec<Score> = Vec::new();
         let mut worse = 0;
         let mut spent = 0;
@@ -151,7 +168,7 @@ impl Pilot {
             let Some((score, visited)) =
                 self.score(walk, threshold, TUNING_VERTICES - spent, &build, &sample)
             else {
-                break;
+                return (scores, true);
             };
             spent += visited;
             let improves = best(&scores).is_none_or(|b| score.work() < b.work());
@@ -161,7 +178,7 @@ impl Pilot {
                 break;
             }
         }
-        scores
+        (scores, false)
     }
 
     /// One candidate's pilot: `walk` with `q = min(1, β/threshold)` from its start

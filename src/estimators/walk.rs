@@ -98,11 +98,11 @@ impl Walk {
         sample: impl Fn(&E, &Counting, &mut Generator, &mut Splats),
     ) -> Option<Result<Walk, String>> {
         let rr = self.roulette.as_ref().filter(|r| r.rule.chosen_per_job())?;
-        Some(pilot.choose(self, build, sample).map(|t| {
+        Some(pilot.choose(self, build, sample).map(|c| {
             let mut walk = self.clone();
             walk.roulette = Some(RussianRoulette::new(
                 rr.start_depth,
-                ChosenThreshold::chosen(t),
+                ChosenThreshold::chosen(c.threshold, c.cut_after),
             ));
             walk
         }))

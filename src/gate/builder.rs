@@ -12,7 +12,7 @@ use super::{
     plan_for_bias, Comparison, GateConfig, GateError, GatePlan, GateReport, Sensitivity,
     DEFAULT_SOBOL_REPLICAS,
 };
-use crate::estimators::Estimator;
+use crate::estimators::{Diagnostic, Estimator};
 use crate::runner::{Plan, Sampler};
 use crate::scene::named::AnalyticScene;
 use crate::scene::Scene;
@@ -165,7 +165,7 @@ impl<'a> Gate<'a> {
                 sensitivity: self.sensitivity(),
             }
         };
-        match self.sampler {
+        let mut report = match self.sampler {
             Sampler::Pseudo => {
                 check_estimator(self.scene, self.sensor, estimator, &self.expected, &config)
             }
@@ -177,7 +177,13 @@ impl<'a> Gate<'a> {
                 &config,
                 self.replicas,
             ),
+        }?;
+        if let (Some(t), Some(est)) = (&tuned.tuning, report.estimate.as_mut()) {
+            est.diagnostics.push(Diagnostic::Tuning {
+                note: t.note.clone(),
+            });
         }
+        Ok(report)
     }
 
     /// [`Gate::check`] for `cargo test`: panics with the gate's explanation unless it

@@ -183,7 +183,9 @@ impl fmt::Display for GateReport {
 /// measurement-major, as in [`Estimate::values`]).
 ///
 /// An estimator that cannot see the scene gets [`Verdict::NotApplicable`], not a failure.
-/// Non-finite samples fail the gate.
+/// Non-finite samples fail the gate. It samples `estimator` as given: one with free
+/// choices (a roulette threshold chosen per job) is tuned by [`Gate::check`], or by
+/// [`crate::study::tune`] before this.
 pub fn check_estimator(
     scene: &Scene,
     sensor: &dyn Sensor,

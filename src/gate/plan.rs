@@ -31,7 +31,8 @@ impl GatePlan {
 /// gate's own samples stay independent of the choice of their number) and returns the
 /// plan whose gate rejects a relative bias `relative_bias` of any one value with
 /// probability at least `power`, at family-wise level `alpha`, capped at `max_samples`
-/// ([`plan_bias`]).
+/// ([`plan_bias`]). The estimator is taken as given (tune it first, as the check will
+/// sample it: [`crate::study::tune`]).
 #[allow(clippy::too_many_arguments)]
 pub fn plan_for_bias(
     scene: &Scene,

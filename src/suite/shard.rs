@@ -16,7 +16,7 @@ use std::time::Instant;
 use thiserror::Error;
 
 /// The format tag of a shard file (2: with digests).
-pub const SHARD_FORMAT: &str = "furnace-shard-2";
+pub const SHARD_FORMAT: &str = "furnace-shard-3";
 
 /// The largest shard file read (2 GiB: `furnace run --shard` refuses a shard whose
 /// records and JSON would take more).
@@ -361,6 +361,16 @@ pub fn merge_named_shards(
             for j in f.jobs.iter().filter(|j| {
                 (j.case, j.sensor, j.estimator) == (sj.key.case, sj.key.sensor, sj.key.estimator)
             }) {
+                // Tuned differently, a shard samples another estimator (and may plan
+                // another budget): refused before its batches are looked at. The choice
+                // is floating-point arithmetic on the same build and machine kind; a
+                // shard from another may split a near-tie.
+                if j.tuning.as_ref().map(|t| &t.note) != tuned.tuning.as_ref().map(|t| &t.note) {
+                    return Err(MergeError::Mismatch(format!(
+                        "{name}: job {} was tuned differently from how this furnace tunes it (a shard of another build or machine?); run it again with this one",
+                        sj.name
+                    )));
+                }
                 check_part(name, &sj.name, j, &plan, f.shard, values)?;
                 parts.push((name, j));
             }
@@ -391,16 +401,6 @@ pub fn merge_named_shards(
             }
         }
         let no_clock = || 0.0;
-        let note = |t: &Option<Tuning>| t.as_ref().map(|t| t.note.clone());
-        if let Some((name, _)) = parts
-            .iter()
-            .find(|(_, p)| note(&p.tuning) != note(&tuned.tuning))
-        {
-            return Err(MergeError::Mismatch(format!(
-                "{name}: job {} was tuned differently from how this furnace tunes it (a shard of another build?); run it again",
-                sj.name
-            )));
-        }
         // Every shard ran the job's pilot: the same choice, paid once each.
         let tuning = tuned.tuning.clone().map(|t| Tuning {
             seconds: parts

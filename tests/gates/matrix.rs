@@ -20,7 +20,7 @@ use furnace::estimators::{
     estimate, Applicability, BySolidAngle, Estimator, ParticleTracer, PathTracer,
 };
 use furnace::gate::{check_estimator, plan_for_bias, GateConfig, GateReport, Verdict};
-use furnace::runner::Plan;
+use furnace::runner::{Plan, Sampler};
 use furnace::sensors::Sensor;
 use furnace::study::samples_to_judge;
 use std::sync::Arc;
@@ -234,6 +234,18 @@ pub fn gate_with_sibling(
     sib: &Sibling,
 ) -> (GateConfig, GateReport, GateReport) {
     let a = alpha();
+    let gate_seed = seed(&format!("{} / {label}", case.label()));
+    // Tuned first, as `Gate::check` tunes (its free choices, e.g. a roulette threshold
+    // chosen per job); the sibling as its base would be, the defect kept.
+    let tune = |e: &dyn Estimator, sensor: &dyn Sensor| {
+        furnace::study::tune(&case.scene, sensor, e, gate_seed, Sampler::Pseudo)
+    };
+    let tuned = tune(e, case.sensor.as_ref());
+    let e = tuned.estimator(e);
+    let tuned_sibling = match sib {
+        Sibling::Estimator(s) => Some(tune(s.as_ref(), case.sensor.as_ref())),
+        Sibling::Sensor(_) => None,
+    };
     let plan = plan_for_bias(
         &case.scene,
         case.sensor.as_ref(),
@@ -242,7 +254,7 @@ pub fn gate_with_sibling(
         budget::RELATIVE_BIAS,
         a,
         budget::POWER,
-        seed(&format!("{} / {label}", case.label())),
+        gate_seed,
         budget::PILOT,
         budget::MAX_SAMPLES,
     )
@@ -257,7 +269,12 @@ pub fn gate_with_sibling(
     // samples, up to 600× the plan) must fail by the rules that judge without the t
     // test, and the assert below checks that it does.
     let (twin_estimator, twin_sensor) = match sib {
-        Sibling::Estimator(s) => (s.as_ref(), case.sensor.as_ref()),
+        Sibling::Estimator(s) => (
+            tuned_sibling
+                .as_ref()
+                .map_or(s.as_ref(), |t| t.estimator(s.as_ref())),
+            case.sensor.as_ref(),
+        ),
         Sibling::Sensor(s) => (e, s.as_ref()),
     };
     let twin_seed = seed(&format!("{} / {label} / planted twin", case.label()));
@@ -299,16 +316,13 @@ pub fn gate_with_sibling(
         "{} / {label}: {good}",
         case.label()
     );
-    let bad = match sib {
-        Sibling::Estimator(s) => check_estimator(
-            &case.scene,
-            case.sensor.as_ref(),
-            s.as_ref(),
-            expected,
-            &plan.config,
-        ),
-        Sibling::Sensor(s) => check_estimator(&case.scene, s.as_ref(), e, expected, &plan.config),
-    }
+    let bad = check_estimator(
+        &case.scene,
+        twin_sensor,
+        twin_estimator,
+        expected,
+        &plan.config,
+    )
     .unwrap();
     assert_eq!(
         bad.verdict,

@@ -23,7 +23,7 @@
 use super::budget::alpha;
 use furnace::gate::{CaseOutcome, Verdict};
 use furnace::stats::{ks_uniform, one_sample_t_test, two_sided_t_p_value};
-use furnace::study::Live;
+use furnace::study::{tune_job, Live};
 use furnace::suite::{jobs, ResolvedSuite};
 use std::path::Path;
 
@@ -70,9 +70,15 @@ fn outcomes(suite: &ResolvedSuite, seed: u64) -> Vec<CaseOutcome> {
     jobs(suite, seed)
         .iter()
         .map(|sj| {
-            let job = sj.job();
+            // As `run_suite` does: tuned first (a free choice, if the estimator has one).
+            let tuned = tune_job(&sj.job());
+            let job = tuned.job(sj.job());
             let plan = job.plan().unwrap();
-            sj.conclude(&job, &plan, &mut Live::new(&job), &|| 0.0)
+            let mut source = Live {
+                tuning: tuned.tuning.clone(),
+                ..Live::new(&job)
+            };
+            sj.conclude(&job, &plan, &mut source, &|| 0.0)
                 .unwrap()
                 .unwrap()
         })

@@ -211,6 +211,13 @@ fn walk_options_in_the_furnace() {
         let x = expected(case, &g.expected);
         let sib = Sibling::Estimator(g.sibling);
         let (config, good, bad) = gate_with_sibling(case, g.label, g.estimator.as_ref(), &x, &sib);
+        if g.label.contains("chosen per job") {
+            // The gate sampled the tuned estimator, and its sibling as tuned.
+            for r in [&good, &bad] {
+                let name = &r.estimate.as_ref().unwrap().estimator;
+                assert!(name.contains("chosen for this job by a pilot"), "{name}");
+            }
+        }
         if let Expected::Bounces(k) = g.expected {
             // The off-by-one is pinned to the bounce: the reason names the depth limit.
             let why = bad.reason.as_deref().unwrap_or_default();
