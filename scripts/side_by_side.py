@@ -33,7 +33,9 @@ median over the repetitions of the figure (ratios taken within a repetition).
 roulette instead of its default (e.g. the rule before the default changed);
 --roulette '{"on": {"survival": "efficient"}}' lets each job's pilot choose the threshold,
 and furnace's t(1e-3) then includes that pilot's CPU time (report.json
-`tuning_seconds`), which a job pays once.
+`tuning_seconds`), which a job pays once. A family entry `name@efficient` (rows.py: the
+light-tracing family has them) runs that estimator with that roulette whatever --roulette
+says, its pilot counted the same way.
 --sampler sobol puts `"sampler": "sobol"` on every furnace case (randomized quasi-Monte
 Carlo): furnace's t(1e-3) is then read off its convergence curve (see furnace_side_rqmc),
 not computed from a per-sample σ, which says nothing of an RQMC error.
@@ -115,15 +117,18 @@ def run_furnace(binary, row, budgets, seed, sampler, roulette, tag, batch_size=N
     os.makedirs(d, exist_ok=True)
     cases = []
     for est, n in budgets.items():
+        name, variant = R.split_variant(est)
         c = {"name": est, "scene": row.furnace_scene(),
-             "sensors": [row.furnace_sensor()], "estimators": [est],
+             "sensors": [row.furnace_sensor()], "estimators": [name],
              "budget": n if isinstance(n, dict) else {"samples": n}, "alpha": 1e-4}
         if sampler:
             c["sampler"] = sampler
             c["replicas"] = RQMC_REPLICAS
         if batch_size:
             c["batch_size"] = batch_size
-        if roulette is not None:
+        if variant is not None:
+            c["roulette"] = variant
+        elif roulette is not None:
             c["roulette"] = roulette
         cases.append(c)
     suite = os.path.join(d, "suite.json")
@@ -141,7 +146,7 @@ def run_furnace(binary, row, budgets, seed, sampler, roulette, tag, batch_size=N
             die(1, "furnace exited %d on %s:\n%s" % (code, suite, f.read()[-2000:]))
     with open(rpath) as f:
         rep = json.load(f)
-    jobs = {j["estimator"]: j for j in rep["cases"]}
+    jobs = {j["case"]: j for j in rep["cases"]}
     return jobs, ru.ru_utime + ru.ru_stime
 
 

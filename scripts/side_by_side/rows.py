@@ -14,7 +14,17 @@ a 1x1 pinhole camera of fov 90 at height 0.5 looking down sees the square
 import math
 
 PATH_FAMILY = ["path_bsdf", "path_nee", "path_nee_solid_angle", "path_mis_power"]
-PARTICLE_FAMILY = ["particle_connect", "particle_mis_power"]
+# `name@efficient`: the estimator with the roulette whose threshold each job's pilot
+# chooses (`"survival": "efficient"`), its pilot's CPU time counted in its t(1e-3).
+PARTICLE_FAMILY = ["particle_connect", "particle_mis_power", "particle_connect@efficient",
+                   "particle_mis_power@efficient"]
+VARIANTS = {"efficient": {"on": {"survival": "efficient"}}}
+
+
+def split_variant(entry):
+    """A family entry -> (furnace estimator name, its case's roulette or None)."""
+    name, _, variant = entry.partition("@")
+    return name, (VARIANTS[variant] if variant else None)
 
 
 def irradiance_offaxis(r, R=1.0, h=1.0, L=1.0):
