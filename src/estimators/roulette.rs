@@ -93,9 +93,9 @@ impl SurvivalRule for ThresholdSurvival {
     }
 }
 
-/// `q = min(1, β/t)` with `t` chosen for each job (scene and sensor) by a pilot,
-/// [`super::tuning`]: the threshold of [`ThresholdSurvival`] that makes the job most
-/// efficient. Until it is chosen (an estimator sampled outside a job) `t` is the
+/// `q = min(1, β/t)` with `t` chosen for each job (scene and sensor) by a pilot among
+/// [`super::THRESHOLD_CANDIDATES`] (`src/estimators/tuning.rs`): the threshold of
+/// [`ThresholdSurvival`] that makes the job most efficient. Until it is chosen (an estimator sampled outside a job) `t` is the
 /// default, 0.1; the variance is finite for every `t ∈ (0, 1]`, as for
 /// [`ThresholdSurvival`].
 #[derive(Clone, Copy, Debug)]
