@@ -419,6 +419,7 @@ fn an_interrupted_round_keeps_the_batches_that_finished() {
         batch_size: Some(1000),
         seed: 7,
         sampler: Default::default(),
+        tuning: None,
     };
     let plan = job.plan().unwrap();
     // Rounds of 1, 1, 2, 4, …, 128 batches per replica: stop once 300 of the 512 batches

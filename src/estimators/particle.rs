@@ -264,12 +264,7 @@ impl ParticleTracer {
         sensor: &dyn Sensor,
         job: TuningJob,
     ) -> Option<Result<Self, String>> {
-        let pilot = Pilot {
-            measurements: sensor.measurements(),
-            terms: self.terms(),
-            paths: 1,
-            job,
-        };
+        let pilot = Pilot::new(sensor, self.terms(), 1, job);
         let walk = self
             .walk
             .tuned(&pilot, Self::new, |tracer, rules, rng, out| {

@@ -415,12 +415,8 @@ impl PathTracer {
         sensor: &dyn Sensor,
         job: TuningJob,
     ) -> Option<Result<Self, String>> {
-        let pilot = Pilot {
-            measurements: sensor.measurements(),
-            terms: self.terms(),
-            paths: sensor.measurements(),
-            job,
-        };
+        // One path per measurement a sample.
+        let pilot = Pilot::new(sensor, self.terms(), sensor.measurements(), job);
         let walk = self.walk.tuned(
             &pilot,
             |walk| Self {

@@ -29,6 +29,7 @@ use super::walk::Walk;
 use super::{DirectionSampler, RussianRoulette, Splats, ThresholdSurvival, TuningJob};
 use crate::runner::{Plan, Sampler};
 use crate::scene::bsdf::{Bsdf, BsdfSample, Transport};
+use crate::sensors::Sensor;
 use crate::Generator;
 use glam::{DVec2, DVec3};
 use std::cell::Cell;
@@ -109,13 +110,24 @@ impl Score {
 /// candidate's walk made a tracer by `build`, sampled by `sample` from `seed` into
 /// `measurements × terms` accumulators; a sample traces `paths` paths.
 pub(crate) struct Pilot {
-    pub measurements: usize,
-    pub terms: usize,
-    pub paths: usize,
-    pub job: TuningJob,
+    measurements: usize,
+    terms: usize,
+    paths: usize,
+    job: TuningJob,
 }
 
 impl Pilot {
+    /// The pilot of a tracer of `terms` values per measurement that traces `paths` paths
+    /// a sample, through `sensor`.
+    pub fn new(sensor: &dyn Sensor, terms: usize, paths: usize, job: TuningJob) -> Self {
+        Pilot {
+            measurements: sensor.measurements(),
+            terms,
+            paths,
+            job,
+        }
+    }
+
     /// The threshold of least work (see the module), or why there is none.
     pub fn choose<E>(
         &self,

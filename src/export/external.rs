@@ -291,6 +291,7 @@ pub fn run_external(
                     replicas: case.spec.replicas,
                     batch_size: Some(1),
                     sampler: crate::runner::Sampler::Pseudo,
+                    tuning: None,
                     seed: seed::job(
                         options.seed,
                         [case.index as u64, k as u64, (1 << 32) + i as u64],

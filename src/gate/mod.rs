@@ -222,6 +222,7 @@ pub(crate) fn run_plan(
         batch_size: Some(plan.batch_size),
         seed: plan.seed,
         sampler: crate::runner::Sampler::Pseudo,
+        tuning: None,
     };
     let start = std::time::Instant::now();
     let clock = || start.elapsed().as_secs_f64();

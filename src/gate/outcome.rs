@@ -218,7 +218,7 @@ impl CaseOutcome {
         out.non_finite = est.non_finite();
         out.misplaced = pooled.misplaced;
         out.diagnostics = est.diagnostics.iter().map(|d| d.to_string()).collect();
-        if let Some(t) = &sampled.tuning {
+        if let Some(t) = job.tuning {
             out.tuning_seconds = Some(t.seconds);
             out.diagnostics.push(t.note.clone());
         }

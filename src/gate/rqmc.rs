@@ -211,6 +211,7 @@ pub fn check_quasi_random(
         batch_size: Some(config.plan.batch_size),
         seed: config.plan.seed,
         sampler: crate::runner::Sampler::Sobol,
+        tuning: None,
     };
     let plan = job.plan()?;
     let start = std::time::Instant::now();

@@ -17,7 +17,6 @@ use crate::sensors::Sensor;
 use crate::stats::Accumulator;
 use serde::{Deserialize, Serialize};
 
-use super::tune::Tuning;
 use super::Job;
 
 /// Relative errors at or below this are rounding: the estimator is exact.
@@ -54,11 +53,6 @@ impl CurvePoint {
 
 /// Where a job's batches come from.
 pub trait Source {
-    /// What the job's tuning pilot did ([`super::tune`]); `None`: there was none.
-    fn tuning(&self) -> Option<Tuning> {
-        None
-    }
-
     /// Hands batches `[from, to)` of every replica to `fold` (each replica's in batch
     /// order); `Ok(false)` if it was interrupted (what was handed over stays folded).
     fn round(
@@ -76,9 +70,6 @@ pub struct Live<'a> {
     pub scene: &'a Scene,
     pub sensor: &'a dyn Sensor,
     pub estimator: &'a dyn Estimator,
-    /// What the job's tuning pilot did ([`super::tune`]), for the report: the job's
-    /// estimator is already the tuned one.
-    pub tuning: Option<Tuning>,
     /// Checked between groups of batches: `true` stops the round.
     pub stop: &'a (dyn Fn() -> bool + Sync),
     /// Told the sample count of every finished batch.
@@ -91,7 +82,6 @@ impl<'a> Live<'a> {
             scene: job.scene,
             sensor: job.sensor,
             estimator: job.estimator,
-            tuning: None,
             stop: &|| false,
             sampled: &|_| {},
         }
@@ -107,10 +97,6 @@ impl<'a> Live<'a> {
 }
 
 impl Source for Live<'_> {
-    fn tuning(&self) -> Option<Tuning> {
-        self.tuning.clone()
-    }
-
     fn round(
         &mut self,
         plan: &JobPlan,
@@ -168,18 +154,12 @@ impl Source for Live<'_> {
     }
 }
 
-/// Batches recorded earlier (by the shards of a run), per replica in batch order, with
-/// what the shards' tuning pilot chose (each shard ran the same one).
+/// Batches recorded earlier (by the shards of a run), per replica in batch order.
 pub struct Recorded {
     pub replicas: Vec<Vec<BatchRecord>>,
-    pub tuning: Option<Tuning>,
 }
 
 impl Source for Recorded {
-    fn tuning(&self) -> Option<Tuning> {
-        self.tuning.clone()
-    }
-
     fn round(
         &mut self,
         plan: &JobPlan,
@@ -312,8 +292,6 @@ pub struct Sampled {
     pub curve: Vec<CurvePoint>,
     /// Wall time of the sampling.
     pub seconds: f64,
-    /// What the job's tuning pilot chose ([`Source::tuning`]).
-    pub tuning: Option<Tuning>,
 }
 
 impl Sampled {
@@ -419,7 +397,6 @@ pub fn drive(
         stopped,
         curve,
         seconds: clock(),
-        tuning: source.tuning(),
     })
 }
 

@@ -2,7 +2,7 @@
 //! and its budget. It travels as this value, from the caller that built it (the gate, a
 //! suite) through the engine to the verdict.
 
-use super::{plan_job_bias, Budget, JobPlan, StudyError};
+use super::{plan_job_bias, Budget, JobPlan, StudyError, Tuning};
 use crate::estimators::{Applicability, Estimator};
 use crate::runner::Sampler;
 use crate::scene::Scene;
@@ -27,6 +27,9 @@ pub struct Job<'a> {
     pub seed: u64,
     /// Where the estimator's uniforms come from.
     pub sampler: Sampler,
+    /// What the job's tuning pilot did, if the estimator has free choices
+    /// ([`super::tune`]: `estimator` is then the tuned one).
+    pub tuning: Option<&'a Tuning>,
 }
 
 impl Job<'_> {

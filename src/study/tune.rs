@@ -34,10 +34,11 @@ impl TunedEstimator {
         self.tuned.as_deref().unwrap_or(original)
     }
 
-    /// `job` with the tuned estimator.
+    /// `job` with the tuned estimator and what its pilot did.
     pub fn job<'a>(&'a self, job: Job<'a>) -> Job<'a> {
         Job {
             estimator: self.estimator(job.estimator),
+            tuning: self.tuning.as_ref(),
             ..job
         }
     }

@@ -155,6 +155,7 @@ impl<'s> SuiteJob<'s> {
             batch_size: self.case.spec.batch_size,
             seed: self.seed,
             sampler: self.case.spec.sampler,
+            tuning: None,
         }
     }
 
@@ -230,7 +231,6 @@ pub fn run_suite(
                 let mut source = Live {
                     stop: &stop,
                     sampled: &sampled,
-                    tuning: tuned.tuning.clone(),
                     ..Live::new(&job)
                 };
                 let outcome = sj.conclude(&job, &plan, &mut source, &clock)?;

@@ -7,7 +7,7 @@ use super::resolve::ResolvedSuite;
 use super::run::{jobs, Observer, RunOptions, SuiteRun, SuiteRunError};
 use crate::estimators::{Applicability, BatchRecord};
 use crate::runner::{RunError, Shard};
-use crate::study::{tune_job, Recorded, StudyError, Tuning};
+use crate::study::{tune_job, Job, Recorded, StudyError, Tuning};
 use crate::study::{Live, Source};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -402,7 +402,7 @@ pub fn merge_named_shards(
         }
         let no_clock = || 0.0;
         // Every shard ran the job's pilot: the same choice, paid once each.
-        let tuning = tuned.tuning.clone().map(|t| Tuning {
+        let merged = tuned.tuning.clone().map(|t| Tuning {
             seconds: parts
                 .iter()
                 .filter_map(|(_, p)| p.tuning.as_ref())
@@ -410,7 +410,11 @@ pub fn merge_named_shards(
                 .sum(),
             ..t
         });
-        let mut source = Recorded { replicas, tuning };
+        let job = Job {
+            tuning: merged.as_ref(),
+            ..job
+        };
+        let mut source = Recorded { replicas };
         let mut outcome = sj
             .conclude(&job, &plan, &mut source, &no_clock)
             .map_err(study_error)?
@@ -462,7 +466,6 @@ pub fn run_shard(
         let mut source = Live {
             stop: &stop,
             sampled: &sampled,
-            tuning: tuned.tuning.clone(),
             ..Live::new(&job)
         };
         let complete = source.round(&plan, range.start, range.end, &mut |r, rec| {
@@ -479,7 +482,7 @@ pub fn run_shard(
             estimator: sj.key.estimator,
             name: sj.name.clone(),
             seconds: job_start.elapsed().as_secs_f64(),
-            tuning: source.tuning(),
+            tuning: tuned.tuning.clone(),
             replicas,
         });
     }

@@ -74,11 +74,7 @@ fn outcomes(suite: &ResolvedSuite, seed: u64) -> Vec<CaseOutcome> {
             let tuned = tune_job(&sj.job());
             let job = tuned.job(sj.job());
             let plan = job.plan().unwrap();
-            let mut source = Live {
-                tuning: tuned.tuning.clone(),
-                ..Live::new(&job)
-            };
-            sj.conclude(&job, &plan, &mut source, &|| 0.0)
+            sj.conclude(&job, &plan, &mut Live::new(&job), &|| 0.0)
                 .unwrap()
                 .unwrap()
         })
