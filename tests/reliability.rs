@@ -913,21 +913,27 @@ fn other_files_in_the_output_folder_are_carried_over() {
     );
 }
 
+/// The tiny suite run in `dir` on `threads` workers under an address-space limit of
+/// `kilobytes` (`ulimit -v`), into `out`.
+fn run_limited(dir: &Path, kilobytes: u32, threads: u32, out: &str) -> std::process::Output {
+    Command::new("sh")
+        .arg("-c")
+        .arg(format!(
+            "ulimit -v {kilobytes} && exec {} run tiny.json --threads {threads} --out {out}",
+            env!("CARGO_BIN_EXE_furnace")
+        ))
+        .current_dir(dir)
+        .output()
+        .unwrap()
+}
+
 /// `--threads 16` under a 500 MB address-space limit panicked allocating a thread's
 /// stack (issue 10): it runs, or is refused with a message, never a panic.
 #[test]
 fn many_threads_under_an_address_space_limit_do_not_panic() {
     let dir = scratch("threads");
     file(&dir, "tiny.json", TINY);
-    let o = Command::new("sh")
-        .arg("-c")
-        .arg(format!(
-            "ulimit -v 500000 && exec {} run tiny.json --threads 16 --out out",
-            env!("CARGO_BIN_EXE_furnace")
-        ))
-        .current_dir(&dir)
-        .output()
-        .unwrap();
+    let o = run_limited(&dir, 500_000, 16, "out");
     no_panic(&o);
     let code = o.status.code();
     assert!(
@@ -938,6 +944,66 @@ fn many_threads_under_an_address_space_limit_do_not_panic() {
     if code == Some(2) {
         assert!(stderr(&o).contains("thread"), "{}", stderr(&o));
     }
+}
+
+/// A pool's threads under an address-space limit once aborted the process after they
+/// had started (glibc: "failed to register TLS destructor", or a failed allocation: its
+/// malloc arenas, 64 MiB each, had used up the space): 11 runs of 50 at 32 threads and
+/// 500 MB aborted and 36 were refused, so 40 runs all running is a chance of 1e-4 or
+/// less without the arenas bounded (src/main.rs). With them bounded every run runs.
+#[test]
+fn a_wide_pool_under_an_address_space_limit_runs_every_time() {
+    let dir = scratch("threads-wide");
+    file(&dir, "tiny.json", TINY);
+    for i in 0..40 {
+        let o = run_limited(&dir, 500_000, 32, &format!("out{i}"));
+        no_panic(&o);
+        assert_eq!(
+            o.status.code(),
+            Some(0),
+            "run {i} ({:?}): {}",
+            o.status,
+            stderr(&o)
+        );
+    }
+}
+
+/// More threads than the address space holds stacks for are refused before any starts,
+/// with the most that fit (256 threads at 500 MB: the last one's signal stack failed
+/// and the standard library aborted, 8 runs in 20).
+#[test]
+fn threads_past_the_address_space_are_refused_with_the_range() {
+    let dir = scratch("threads-past");
+    file(&dir, "tiny.json", TINY);
+    let o = run_limited(&dir, 500_000, 1000, "out");
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains("--threads 1000") && err.contains("allowed here: 1 to "),
+        "{err}"
+    );
+    assert!(!dir.join("out").join("report.json").exists());
+}
+
+/// A pool wider than the batches the engine keeps in flight (64) panicked choosing how
+/// many to sample at once (`clamp` with its bounds crossed); it runs, with the same
+/// numbers as one thread.
+#[test]
+fn more_threads_than_batches_in_flight_give_the_same_report() {
+    let dir = scratch("threads-many");
+    file(&dir, "tiny.json", TINY);
+    let wide = furnace(
+        &dir,
+        &["run", "tiny.json", "--threads", "100", "--out", "wide"],
+    );
+    assert_eq!(wide.status.code(), Some(0), "{}", stderr(&wide));
+    let one = furnace(
+        &dir,
+        &["run", "tiny.json", "--threads", "1", "--out", "one"],
+    );
+    assert_eq!(one.status.code(), Some(0), "{}", stderr(&one));
+    let report = |d: &str| without_timing(read_json(&dir.join(d).join("report.json")));
+    assert_eq!(report("wide"), report("one"));
 }
 
 /// A job that will take long is announced before it samples, from a probe of a few

@@ -49,12 +49,9 @@ pub fn bench(args: BenchArgs) -> ExitCode {
             )
         }
     };
-    let pool = match rayon::ThreadPoolBuilder::new()
-        .num_threads(args.threads.unwrap_or(0))
-        .build()
-    {
+    let pool = match super::threads::pool(args.threads) {
         Ok(p) => p,
-        Err(e) => return bad_input(format!("--threads: {e}")),
+        Err(e) => return bad_input(e),
     };
     let name = suite.suite.name.clone();
     let dir = args

@@ -13,6 +13,7 @@ mod list;
 mod merge;
 mod progress;
 mod run;
+mod threads;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;

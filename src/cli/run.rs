@@ -51,12 +51,9 @@ pub fn run(args: RunArgs) -> ExitCode {
         Ok(s) => s,
         Err(e) => return bad_input(e),
     };
-    let pool = match rayon::ThreadPoolBuilder::new()
-        .num_threads(args.threads.unwrap_or(0))
-        .build()
-    {
+    let pool = match super::threads::pool(args.threads) {
         Ok(p) => p,
-        Err(e) => return bad_input(format!("--threads: {e}")),
+        Err(e) => return bad_input(e),
     };
     let seed = args.seed.unwrap_or(suite.suite.seed);
     let base = PathBuf::from("reports").join(&suite.suite.name);

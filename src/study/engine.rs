@@ -87,12 +87,15 @@ impl<'a> Live<'a> {
         }
     }
 
-    /// Batches sampled at once: as many as [`IN_FLIGHT_BYTES`] allows, at least one per
-    /// thread and at most [`runner::BATCHES_IN_FLIGHT`].
+    /// Batches sampled at once: as many as [`IN_FLIGHT_BYTES`] allows, at most
+    /// [`runner::BATCHES_IN_FLIGHT`], and never fewer than one per thread (a pool wider
+    /// than that bound takes one each). The group's size never changes the result.
     fn group(&self) -> usize {
         let cells = self.sensor.measurements() * self.estimator.terms().max(1);
         let bytes = (cells * std::mem::size_of::<Accumulator>()).max(1);
-        (IN_FLIGHT_BYTES / bytes).clamp(rayon::current_num_threads(), runner::BATCHES_IN_FLIGHT)
+        (IN_FLIGHT_BYTES / bytes)
+            .min(runner::BATCHES_IN_FLIGHT)
+            .max(rayon::current_num_threads())
     }
 }
 
