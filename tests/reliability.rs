@@ -985,6 +985,28 @@ fn threads_past_the_address_space_are_refused_with_the_range() {
     assert!(!dir.join("out").join("report.json").exists());
 }
 
+/// A suite's closed forms are integrated on rayon's pool as it loads, and that pool was
+/// rayon's default one, started before `--threads` was read (so `--threads 1` ran three
+/// workers here) and unchecked: with `RAYON_NUM_THREADS=500` under a 300 MB limit it
+/// panicked. The one pool is now started first, and checked like `--threads`.
+#[test]
+fn the_default_pool_is_checked_before_the_suite_loads() {
+    let dir = scratch("threads-env");
+    file(&dir, "tiny.json", TINY);
+    let o = Command::new("sh")
+        .arg("-c")
+        .arg(format!(
+            "ulimit -v 300000 && RAYON_NUM_THREADS=500 exec {} run tiny.json --out out",
+            env!("CARGO_BIN_EXE_furnace")
+        ))
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    no_panic(&o);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--threads 500"), "{}", stderr(&o));
+}
+
 /// A pool wider than the batches the engine keeps in flight (64) panicked choosing how
 /// many to sample at once (`clamp` with its bounds crossed); it runs, with the same
 /// numbers as one thread.

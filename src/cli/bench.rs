@@ -22,7 +22,6 @@ pub struct BenchArgs {
     pub no_history: bool,
     pub commit: Option<String>,
     pub seed: Option<u64>,
-    pub threads: Option<usize>,
 }
 
 /// The most timing repeats.
@@ -48,10 +47,6 @@ pub fn bench(args: BenchArgs) -> ExitCode {
                 "not in a git repository (or git is missing): name the commit with --commit",
             )
         }
-    };
-    let pool = match super::threads::pool(args.threads) {
-        Ok(p) => p,
-        Err(e) => return bad_input(e),
     };
     let name = suite.suite.name.clone();
     let dir = args
@@ -82,7 +77,7 @@ pub fn bench(args: BenchArgs) -> ExitCode {
             stop: &stop,
             family: None,
         };
-        match pool.install(|| run_suite(&suite, &options, &bar)) {
+        match run_suite(&suite, &options, &bar) {
             Ok(r) if r.interrupted => {
                 bar.finish();
                 print_out("interrupted: nothing was recorded (the history is as it was)\n");
@@ -108,7 +103,7 @@ pub fn bench(args: BenchArgs) -> ExitCode {
         commit,
         dirty,
         date: iso_date(unix),
-        machine: Machine::this(pool.current_num_threads()),
+        machine: Machine::this(rayon::current_num_threads()),
         suite: name,
         suite_digest: fnv1a_hex(suite.text.as_bytes()),
         seed: seed0,
@@ -205,7 +200,7 @@ pub struct BenchCli {
     seed: Option<u64>,
     /// Worker threads [default: one per core]; part of the machine fingerprint.
     #[arg(long)]
-    threads: Option<usize>,
+    pub(super) threads: Option<usize>,
 }
 
 impl From<BenchCli> for BenchArgs {
@@ -218,7 +213,6 @@ impl From<BenchCli> for BenchArgs {
             no_history: c.no_history,
             commit: c.commit,
             seed: c.seed,
-            threads: c.threads,
         }
     }
 }

@@ -267,12 +267,20 @@ pub enum Command {
 /// Runs the command line; the binary's `main` is this.
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
+    let threads = match &cli.command {
+        Command::Run { threads, .. } => *threads,
+        Command::Bench(b) => b.threads,
+        _ => None,
+    };
+    if let Err(e) = threads::start(threads) {
+        return bad_input(e);
+    }
     match cli.command {
         Command::Run {
             suite,
             out,
             seed,
-            threads,
+            threads: _,
             shard,
             inconclusive,
             family_alpha,
@@ -282,7 +290,6 @@ pub fn main() -> ExitCode {
                 suite,
                 out,
                 seed,
-                threads,
                 shard,
                 inconclusive,
                 family,

@@ -15,7 +15,6 @@ pub struct RunArgs {
     pub suite: PathBuf,
     pub out: Option<PathBuf>,
     pub seed: Option<u64>,
-    pub threads: Option<usize>,
     pub shard: Option<ShardArg>,
     pub inconclusive: Inconclusive,
     pub family: Option<crate::gate::RunFamily>,
@@ -51,10 +50,6 @@ pub fn run(args: RunArgs) -> ExitCode {
         Ok(s) => s,
         Err(e) => return bad_input(e),
     };
-    let pool = match super::threads::pool(args.threads) {
-        Ok(p) => p,
-        Err(e) => return bad_input(e),
-    };
     let seed = args.seed.unwrap_or(suite.suite.seed);
     let base = PathBuf::from("reports").join(&suite.suite.name);
     let dir = match (&args.out, args.shard) {
@@ -88,7 +83,7 @@ pub fn run(args: RunArgs) -> ExitCode {
     match args.shard {
         None => {
             let bar = Bar::new(planned_samples(&suite, seed, None));
-            let run = pool.install(|| run_suite(&suite, &options, &bar));
+            let run = run_suite(&suite, &options, &bar);
             bar.finish();
             let run = match run {
                 Ok(r) => r,
@@ -99,7 +94,7 @@ pub fn run(args: RunArgs) -> ExitCode {
         Some(ShardArg { index, count }) => {
             let shard = Shard { index, count };
             let bar = Bar::new(planned_samples(&suite, seed, Some(shard)));
-            let file = pool.install(|| run_shard(&suite, shard, &options, &bar));
+            let file = run_shard(&suite, shard, &options, &bar);
             bar.finish();
             let mut file = match file {
                 Ok(f) => f,

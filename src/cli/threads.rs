@@ -1,5 +1,5 @@
-//! The worker pool behind `--threads`, refused with a message when the address space
-//! cannot hold its threads.
+//! The worker pool behind `--threads` (rayon's global pool, started before anything
+//! runs on it), refused with a message when the address space cannot hold its threads.
 //!
 //! A spawned thread maps its stack before `spawn` returns, but its signal stack and its
 //! first allocations after; under an address-space limit (`ulimit -v`) a pool that
@@ -18,11 +18,18 @@ const PER_THREAD: u64 = 64 << 10;
 /// Address space left for the run's own allocations once the workers exist.
 const MARGIN: u64 = 32 << 20;
 
-/// A pool of `threads` workers (`None` or 0: one per core), or why not, naming
-/// `--threads` and the most that fit.
-pub(crate) fn pool(threads: Option<usize>) -> Result<rayon::ThreadPool, String> {
-    let n = match threads.unwrap_or(0) {
-        0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+/// Starts rayon's global pool with `threads` workers (`None` or 0: rayon's default,
+/// `RAYON_NUM_THREADS` or one per core), before anything runs on it (a suite's closed
+/// forms are integrated on it as it loads), or says why not, naming `--threads` and the
+/// most that fit.
+pub(crate) fn start(threads: Option<usize>) -> Result<(), String> {
+    let threads = threads.unwrap_or(0);
+    let n = match threads {
+        0 => std::env::var("RAYON_NUM_THREADS")
+            .ok()
+            .and_then(|s| s.parse::<usize>().ok())
+            .filter(|&n| n > 0)
+            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),
         n => n,
     };
     if let Some(free) = free_address_space() {
@@ -37,9 +44,9 @@ pub(crate) fn pool(threads: Option<usize>) -> Result<rayon::ThreadPool, String> 
         }
     }
     rayon::ThreadPoolBuilder::new()
-        .num_threads(n)
+        .num_threads(threads)
         .stack_size(STACK as usize)
-        .build()
+        .build_global()
         .map_err(|e| format!("--threads {n}: {e}"))
 }
 
