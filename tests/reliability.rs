@@ -979,7 +979,7 @@ fn threads_past_the_address_space_are_refused_with_the_range() {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     let err = stderr(&o);
     assert!(
-        err.contains("--threads 1000") && err.contains("allowed here: 1 to "),
+        err.contains("--threads 1000") && err.contains("allowed here: --threads 1 to "),
         "{err}"
     );
     assert!(!dir.join("out").join("report.json").exists());
@@ -1004,7 +1004,11 @@ fn the_default_pool_is_checked_before_the_suite_loads() {
         .unwrap();
     no_panic(&o);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    assert!(stderr(&o).contains("--threads 500"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("RAYON_NUM_THREADS=500"),
+        "{}",
+        stderr(&o)
+    );
 }
 
 /// A pool wider than the batches the engine keeps in flight (64) panicked choosing how

@@ -20,24 +20,31 @@ const MARGIN: u64 = 32 << 20;
 
 /// Starts rayon's global pool with `threads` workers (`None` or 0: rayon's default,
 /// `RAYON_NUM_THREADS` or one per core), before anything runs on it (a suite's closed
-/// forms are integrated on it as it loads), or says why not, naming `--threads` and the
-/// most that fit.
+/// forms are integrated on it as it loads), or says why not, naming what asked for
+/// that many (`--threads`, `RAYON_NUM_THREADS`) and the most that fit.
 pub(crate) fn start(threads: Option<usize>) -> Result<(), String> {
     let threads = threads.unwrap_or(0);
-    let n = match threads {
-        0 => std::env::var("RAYON_NUM_THREADS")
+    let from_env = || {
+        std::env::var("RAYON_NUM_THREADS")
             .ok()
             .and_then(|s| s.parse::<usize>().ok())
             .filter(|&n| n > 0)
-            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),
-        n => n,
+    };
+    // How many, where that number came from and what sets it (for the message).
+    let (n, asked, knob) = match (threads, from_env()) {
+        (0, Some(n)) => (n, format!("RAYON_NUM_THREADS={n}"), "RAYON_NUM_THREADS"),
+        (0, None) => {
+            let n = std::thread::available_parallelism().map_or(1, |n| n.get());
+            (n, format!("{n} threads (one per core)"), "--threads")
+        }
+        (n, _) => (n, format!("--threads {n}"), "--threads"),
     };
     if let Some(free) = free_address_space() {
         let need = n as u64 * (STACK + PER_THREAD) + MARGIN;
         if need > free {
             let most = free.saturating_sub(MARGIN) / (STACK + PER_THREAD);
             return Err(format!(
-                "--threads {n}: the workers' stacks need ≈ {} MiB of address space and the limit on it (ulimit -v) leaves {} MiB; allowed here: 1 to {most}",
+                "{asked}: the workers' stacks need ≈ {} MiB of address space and the limit on it (ulimit -v) leaves {} MiB; allowed here: {knob} 1 to {most}",
                 need >> 20,
                 free >> 20
             ));
@@ -47,7 +54,7 @@ pub(crate) fn start(threads: Option<usize>) -> Result<(), String> {
         .num_threads(threads)
         .stack_size(STACK as usize)
         .build_global()
-        .map_err(|e| format!("--threads {n}: {e}"))
+        .map_err(|e| format!("{asked}: {e}"))
 }
 
 /// The address space this process may still map (`None`: no limit, or not known).
