@@ -30,12 +30,6 @@ pub struct PathTracer {
     pub emitters: EmitterSampling,
 }
 
-/// Next-event modes as the tracer's loop is instantiated for them: [`NextEvent::None`],
-/// [`NextEvent::Always`], [`NextEvent::Mis`].
-const NONE: u8 = 0;
-const ALWAYS: u8 = 1;
-const MIS: u8 = 2;
-
 /// The vertex a path left from: where its direction was drawn, with which density.
 #[derive(Clone, Copy, Debug)]
 struct Previous {
@@ -92,7 +86,7 @@ impl PathTracer {
     /// and, where `mis` asks, its own direction sampler's density `pdf⊥(ωi)` (else 0), so
     /// that one query gives both.
     #[inline]
-    fn direct<const NE: u8>(
+    fn direct(
         &self,
         rules: &impl Rules,
         scene: &Scene,
@@ -108,14 +102,14 @@ impl PathTracer {
             0.0
         };
         let u = DVec2::new(rng.random(), rng.random());
-        let mis = NE == MIS;
+        let mis = matches!(self.walk.next_event, NextEvent::Mis(_));
         let mut total = 0.0;
         if let Some(ls) = sample_area_light(scene, self.emitters, x.point, u_select, u) {
             let (f, pdf_projected) = at(ls.direction, mis);
             if f != 0.0 && ls.le != 0.0 && (!test_visibility || scene.visible(x, &ls.point)) {
                 let cos = x.normal.dot(ls.direction).abs();
                 let mut c = f * ls.le * rules.connection_cosine(cos) / ls.pdf;
-                if let (MIS, NextEvent::Mis(h)) = (NE, &self.walk.next_event) {
+                if let NextEvent::Mis(h) = &self.walk.next_event {
                     let p_dir = pdf_projected * cos;
                     if !(skips.single_strategy_mis && p_dir == 0.0) {
                         c *= rules.next_event_weight(h, ls.pdf, p_dir);
@@ -143,7 +137,7 @@ impl PathTracer {
     /// emitter: the next event counted it), and `Le` is not evaluated where it is 0;
     /// otherwise `Le` comes first, and the MIS weight only where something is emitted.
     #[inline]
-    fn add_emission<const NE: u8>(
+    fn add_emission(
         &self,
         rules: &impl Rules,
         scene: &Scene,
@@ -153,7 +147,7 @@ impl PathTracer {
         add: impl FnOnce(f64, f64),
     ) {
         let after_next_event = prev.is_some_and(|p| p.next_event);
-        if NE == ALWAYS && after_next_event {
+        if after_next_event && matches!(self.walk.next_event, NextEvent::Always) {
             let w = rules.found_after_next_event(info.selectable);
             if w != 0.0 {
                 let le = scene.le_at(info, x, wo);
@@ -165,7 +159,7 @@ impl PathTracer {
         }
         let le = scene.le_at(info, x, wo);
         if le != 0.0 {
-            let w = self.emission_weight::<NE>(rules, scene, prev, x);
+            let w = self.emission_weight(rules, scene, prev, x);
             if w != 0.0 {
                 add(w, le);
             }
@@ -174,16 +168,13 @@ impl PathTracer {
 
     /// The MIS (or NEE) weight of emission found at `x` by a direction drawn at `prev`.
     #[inline]
-    fn emission_weight<const NE: u8>(
+    fn emission_weight(
         &self,
         rules: &impl Rules,
         scene: &Scene,
         prev: &Option<Previous>,
         x: &SurfacePoint,
     ) -> f64 {
-        if NE == NONE {
-            return 1.0;
-        }
         let Some(prev) = prev.filter(|p| p.next_event) else {
             return 1.0;
         };
@@ -226,33 +217,14 @@ impl PathTracer {
         rng: &mut Generator,
         out: &mut Splats,
     ) {
-        match self.walk.next_event {
-            NextEvent::None => self.trace_in::<NONE>(rules, scene, sensor, sr, rng, out),
-            NextEvent::Always => self.trace_in::<ALWAYS>(rules, scene, sensor, sr, rng, out),
-            NextEvent::Mis(_) => self.trace_in::<MIS>(rules, scene, sensor, sr, rng, out),
-        }
-    }
-
-    /// [`PathTracer::trace_by`] for the next-event mode `NE` ([`NONE`], [`ALWAYS`],
-    /// [`MIS`]), one loop each: what a mode never does is not in its loop.
-    #[inline]
-    fn trace_in<const NE: u8>(
-        &self,
-        rules: &impl Rules,
-        scene: &Scene,
-        sensor: &dyn Sensor,
-        sr: SensorRay,
-        rng: &mut Generator,
-        out: &mut Splats,
-    ) {
         let walk = &self.walk;
         let j = sr.measurement;
         let beta0 = sr.weight;
         let mut beta = beta0;
-        let next_event = NE != NONE && self.next_event_active(scene);
+        let next_event = self.next_event_active(scene);
         let mut prev: Option<Previous> = None;
         if let Some(x0) = sr.start.filter(|_| next_event) {
-            let d = self.direct::<NE>(
+            let d = self.direct(
                 rules,
                 scene,
                 &x0,
@@ -265,7 +237,7 @@ impl PathTracer {
             );
             out.add_bounce(j, 0, d);
             // The direction's density is read by MIS alone.
-            let pdf = if NE == MIS {
+            let pdf = if matches!(walk.next_event, NextEvent::Mis(_)) {
                 let w = sr.ray.direction;
                 let p = sensor
                     .start_importance(&x0, w)
@@ -290,7 +262,7 @@ impl PathTracer {
             let x = hit.surface;
             let info = scene.vertex_info(x.primitive);
             let wo = -ray.direction;
-            self.add_emission::<NE>(rules, scene, &prev, (&x, info), wo, |w, le| {
+            self.add_emission(rules, scene, &prev, (&x, info), wo, |w, le| {
                 out.add_bounce(j, depth, beta * w * le)
             });
             if limit.is_some_and(|k| depth >= k) {
@@ -306,7 +278,7 @@ impl PathTracer {
             // and what the drawn direction finds is BSDF sampling's alone.
             let next_event_here = next_event && !info.delta;
             if next_event_here {
-                let d = self.direct::<NE>(
+                let d = self.direct(
                     rules,
                     scene,
                     &x,
