@@ -10,7 +10,10 @@
 //! criterion times each pair in one group (`floor/<scene>/<estimator>`, `floor` and
 //! `furnace`), and at the end the ratio is measured again as CPU time of the calling
 //! thread (`CLOCK_THREAD_CPUTIME_ID`) over interleaved rounds of both, so that a busy
-//! machine slows both alike: it prints `ns/path` of each and `ratio = library/floor`.
+//! machine slows both alike: it prints `ns/path` of each and `ratio = library/floor`,
+//! and beside them the floor's values pushed through the library's per-sample
+//! statistics (`Splats`), whose extra time over the floor (`stats`) is the part of the
+//! gap that is not tracing.
 //! `cargo bench --bench floor -- --ratios` prints only the check and the ratios;
 //! `-- --check` only the check (what `scripts/floor_instructions.sh` counts under
 //! callgrind, which the thread-CPU clock would stop); `FLOOR_CASE=sphere/path_nee` keeps
@@ -127,6 +130,19 @@ fn run_floor(case: &Case, paths: u64, rng: &mut Generator) -> Tally {
     t
 }
 
+/// The floor's values through the library's per-sample statistics (`Splats`: the sum
+/// of each sample into its accumulator, moments to the fourth, and the tail sketch), the
+/// part of the library's cost that is not tracing.
+fn run_floor_statistics(case: &Case, paths: u64, rng: &mut Generator) -> f64 {
+    let mut splats = Splats::new(1, 1);
+    for _ in 0..paths {
+        splats.begin();
+        splats.add(0, case.floor.path(rng));
+        splats.end();
+    }
+    splats.finish()[0].mean()
+}
+
 /// Floor and library agree: the same estimator.
 fn check(cases: &[Case]) {
     const N: u64 = 200_000;
@@ -170,34 +186,43 @@ fn thread_cpu_seconds() -> f64 {
     t.tv_sec as f64 + t.tv_nsec as f64 * 1e-9
 }
 
-/// CPU time per path of floor and library over interleaved rounds, and their ratio.
+/// CPU time per path of floor and library over interleaved rounds, and their ratio;
+/// beside them the floor's values through the library's statistics, so that the gap
+/// splits into statistics (`stats`: that loop over the floor) and the rest (tracing).
 fn ratios(cases: &[Case]) {
     const ROUNDS: usize = 30;
     const PER_ROUND: u64 = 20_000;
     println!("CPU time per path (thread CPU time, {ROUNDS} interleaved rounds of {PER_ROUND} paths each):");
     for case in cases {
-        let (mut t_floor, mut t_lib) = (0.0, 0.0);
+        let (mut t_floor, mut t_stats, mut t_lib) = (0.0, 0.0, 0.0);
         let mut rf = Generator::seed_from_u64(5);
+        let mut rs = Generator::seed_from_u64(5);
         let mut rl = Generator::seed_from_u64(5);
         // Warm-up.
         black_box(run_floor(case, PER_ROUND, &mut rf));
+        black_box(run_floor_statistics(case, PER_ROUND, &mut rs));
         black_box(run_library(case, PER_ROUND, &mut rl));
         for _ in 0..ROUNDS {
             let s = thread_cpu_seconds();
             black_box(run_floor(case, PER_ROUND, &mut rf));
             let m = thread_cpu_seconds();
+            black_box(run_floor_statistics(case, PER_ROUND, &mut rs));
+            let n = thread_cpu_seconds();
             black_box(run_library(case, PER_ROUND, &mut rl));
             let e = thread_cpu_seconds();
             t_floor += m - s;
-            t_lib += e - m;
+            t_stats += n - m;
+            t_lib += e - n;
         }
         let n = (ROUNDS as u64 * PER_ROUND) as f64;
         println!(
-            "  {:32} floor {:6.1} ns/path  library {:6.1} ns/path  ratio = {:.2}",
+            "  {:32} floor {:6.1} ns/path  library {:6.1} ns/path  ratio = {:.2}   (floor with the library's statistics {:6.1} ns/path: stats {:.2} of the floor)",
             case.name,
             1e9 * t_floor / n,
             1e9 * t_lib / n,
-            t_lib / t_floor
+            t_lib / t_floor,
+            1e9 * t_stats / n,
+            (t_stats - t_floor) / t_floor
         );
     }
 }
