@@ -915,6 +915,7 @@ fn other_files_in_the_output_folder_are_carried_over() {
 
 /// The tiny suite run in `dir` on `threads` workers under an address-space limit of
 /// `kilobytes` (`ulimit -v`), into `out`.
+#[cfg(target_os = "linux")]
 fn run_limited(dir: &Path, kilobytes: u32, threads: u32, out: &str) -> std::process::Output {
     Command::new("sh")
         .arg("-c")
@@ -928,29 +929,24 @@ fn run_limited(dir: &Path, kilobytes: u32, threads: u32, out: &str) -> std::proc
 }
 
 /// `--threads 16` under a 500 MB address-space limit panicked allocating a thread's
-/// stack (issue 10): it runs, or is refused with a message, never a panic.
+/// stack (issue 10), and later aborted once in CI after its threads had started (glibc's
+/// malloc arenas, 64 MiB each, had used up the space): with the arenas bounded
+/// (`src/cli/threads.rs`) it runs.
+#[cfg(target_os = "linux")]
 #[test]
 fn many_threads_under_an_address_space_limit_do_not_panic() {
     let dir = scratch("threads");
     file(&dir, "tiny.json", TINY);
     let o = run_limited(&dir, 500_000, 16, "out");
     no_panic(&o);
-    let code = o.status.code();
-    assert!(
-        matches!(code, Some(0) | Some(2)),
-        "{code:?}: {}",
-        stderr(&o)
-    );
-    if code == Some(2) {
-        assert!(stderr(&o).contains("thread"), "{}", stderr(&o));
-    }
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
 }
 
-/// A pool's threads under an address-space limit once aborted the process after they
-/// had started (glibc: "failed to register TLS destructor", or a failed allocation: its
-/// malloc arenas, 64 MiB each, had used up the space): 11 runs of 50 at 32 threads and
-/// 500 MB aborted and 36 were refused, so 40 runs all running is a chance of 1e-4 or
-/// less without the arenas bounded (src/main.rs). With them bounded every run runs.
+/// 32 threads at 500 MB, without the arenas bounded: of 50 runs 3 ran, 36 were refused
+/// (a thread's stack could not be mapped) and 11 aborted after the pool had started
+/// (glibc: "failed to register TLS destructor", or a failed allocation). So 40 runs in a
+/// row all running is a chance far below 1e-6 without the bound; with it every run runs.
+#[cfg(target_os = "linux")]
 #[test]
 fn a_wide_pool_under_an_address_space_limit_runs_every_time() {
     let dir = scratch("threads-wide");
@@ -971,6 +967,7 @@ fn a_wide_pool_under_an_address_space_limit_runs_every_time() {
 /// More threads than the address space holds stacks for are refused before any starts,
 /// with the most that fit (256 threads at 500 MB: the last one's signal stack failed
 /// and the standard library aborted, 8 runs in 20).
+#[cfg(target_os = "linux")]
 #[test]
 fn threads_past_the_address_space_are_refused_with_the_range() {
     let dir = scratch("threads-past");
@@ -985,10 +982,41 @@ fn threads_past_the_address_space_are_refused_with_the_range() {
     assert!(!dir.join("out").join("report.json").exists());
 }
 
+/// The most threads the refusal offers do run, where the limit allows a second malloc
+/// arena (600 MB: an arena may hold 128 MiB while it is aligned; before that was counted
+/// the message offered 264 there, and 254 aborted in 10 runs of 10).
+#[cfg(target_os = "linux")]
+#[test]
+fn the_most_threads_a_refusal_offers_run() {
+    let dir = scratch("threads-most");
+    file(&dir, "tiny.json", TINY);
+    let refused = run_limited(&dir, 600_000, 100_000, "refused");
+    assert_eq!(refused.status.code(), Some(2), "{}", stderr(&refused));
+    let err = stderr(&refused);
+    let most: u32 = err
+        .trim_end()
+        .rsplit(' ')
+        .next()
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("no range in: {err}"));
+    assert!(most > 16, "{err}");
+    for i in 0..5 {
+        let o = run_limited(&dir, 600_000, most, &format!("out{i}"));
+        no_panic(&o);
+        assert_eq!(
+            o.status.code(),
+            Some(0),
+            "--threads {most}, run {i}: {}",
+            stderr(&o)
+        );
+    }
+}
+
 /// A suite's closed forms are integrated on rayon's pool as it loads, and that pool was
 /// rayon's default one, started before `--threads` was read (so `--threads 1` ran three
 /// workers here) and unchecked: with `RAYON_NUM_THREADS=500` under a 300 MB limit it
 /// panicked. The one pool is now started first, and checked like `--threads`.
+#[cfg(target_os = "linux")]
 #[test]
 fn the_default_pool_is_checked_before_the_suite_loads() {
     let dir = scratch("threads-env");

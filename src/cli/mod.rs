@@ -264,15 +264,19 @@ pub enum Command {
     Schema,
 }
 
-/// Runs the command line; the binary's `main` is this.
+/// Runs the command line; the binary's `main` is this. It bounds glibc's malloc arenas
+/// under an address-space limit and, for `run` and `bench`, starts rayon's global pool
+/// with `--threads` (see `src/cli/threads.rs`), so call it once, first, and only from a process's
+/// `main`.
 pub fn main() -> ExitCode {
+    threads::bound_malloc_arenas();
     let cli = Cli::parse();
-    let threads = match &cli.command {
-        Command::Run { threads, .. } => *threads,
-        Command::Bench(b) => b.threads,
+    let pool = match &cli.command {
+        Command::Run { threads, .. } => Some(*threads),
+        Command::Bench(b) => Some(b.threads),
         _ => None,
     };
-    if let Err(e) = threads::start(threads) {
+    if let Some(Err(e)) = pool.map(threads::start) {
         return bad_input(e);
     }
     match cli.command {
