@@ -266,8 +266,8 @@ pub enum Command {
 
 /// Runs the command line; the binary's `main` is this. It bounds glibc's malloc arenas
 /// under an address-space limit and, for `run` and `bench`, starts rayon's global pool
-/// with `--threads` (see `src/cli/threads.rs`), so call it once, first, and only from a process's
-/// `main`.
+/// with `--threads` (see `src/cli/threads.rs`): call it once, first thing, from a
+/// process's `main`.
 pub fn main() -> ExitCode {
     threads::bound_malloc_arenas();
     let cli = Cli::parse();

@@ -95,7 +95,9 @@ pub(crate) fn start(threads: Option<usize>) -> Result<(), String> {
         // What the other arenas may take comes off what the limit leaves.
         let arenas = (arenas_under(limit) - 1) * PER_ARENA;
         let free = limit.saturating_sub(used).saturating_sub(arenas);
-        let need = n as u64 * (STACK + PER_THREAD) + MARGIN;
+        let need = (n as u64)
+            .saturating_mul(STACK + PER_THREAD)
+            .saturating_add(MARGIN);
         if need > free {
             let most = free.saturating_sub(MARGIN) / (STACK + PER_THREAD);
             let allowed = if most == 0 {
