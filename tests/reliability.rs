@@ -913,19 +913,44 @@ fn other_files_in_the_output_folder_are_carried_over() {
     );
 }
 
-/// The tiny suite run in `dir` on `threads` workers under an address-space limit of
-/// `kilobytes` (`ulimit -v`), into `out`.
+/// `furnace {args}` run in `dir` under an address-space limit of `kilobytes`
+/// (`ulimit -v`), with the environment assignments `env` (`""`: none).
 #[cfg(target_os = "linux")]
-fn run_limited(dir: &Path, kilobytes: u32, threads: u32, out: &str) -> std::process::Output {
+fn limited(dir: &Path, kilobytes: u32, env: &str, args: &str) -> std::process::Output {
     Command::new("sh")
         .arg("-c")
         .arg(format!(
-            "ulimit -v {kilobytes} && exec {} run tiny.json --threads {threads} --out {out}",
+            "ulimit -v {kilobytes} && {env} exec {} {args}",
             env!("CARGO_BIN_EXE_furnace")
         ))
         .current_dir(dir)
         .output()
         .unwrap()
+}
+
+/// The tiny suite run in `dir` on `threads` workers under an address-space limit of
+/// `kilobytes`, into `out`.
+#[cfg(target_os = "linux")]
+fn run_limited(dir: &Path, kilobytes: u32, threads: u32, out: &str) -> std::process::Output {
+    let args = format!("run tiny.json --threads {threads} --out {out}");
+    limited(dir, kilobytes, "", &args)
+}
+
+/// Asserts that the tiny suite runs (exit 0, no panic, no abort) `times` times in a row
+/// on `threads` workers under a limit of `kilobytes`.
+#[cfg(target_os = "linux")]
+fn runs_every_time(dir: &Path, kilobytes: u32, threads: u32, times: usize) {
+    for i in 0..times {
+        let o = run_limited(dir, kilobytes, threads, &format!("out{i}"));
+        no_panic(&o);
+        assert_eq!(
+            o.status.code(),
+            Some(0),
+            "--threads {threads} at {kilobytes} kB, run {i} ({:?}): {}",
+            o.status,
+            stderr(&o)
+        );
+    }
 }
 
 /// `--threads 16` under a 500 MB address-space limit panicked allocating a thread's
@@ -937,9 +962,7 @@ fn run_limited(dir: &Path, kilobytes: u32, threads: u32, out: &str) -> std::proc
 fn many_threads_under_an_address_space_limit_do_not_panic() {
     let dir = scratch("threads");
     file(&dir, "tiny.json", TINY);
-    let o = run_limited(&dir, 500_000, 16, "out");
-    no_panic(&o);
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    runs_every_time(&dir, 500_000, 16, 1);
 }
 
 /// 32 threads at 500 MB, without the arenas bounded: of 50 runs 3 ran, 36 were refused
@@ -951,17 +974,7 @@ fn many_threads_under_an_address_space_limit_do_not_panic() {
 fn a_wide_pool_under_an_address_space_limit_runs_every_time() {
     let dir = scratch("threads-wide");
     file(&dir, "tiny.json", TINY);
-    for i in 0..40 {
-        let o = run_limited(&dir, 500_000, 32, &format!("out{i}"));
-        no_panic(&o);
-        assert_eq!(
-            o.status.code(),
-            Some(0),
-            "run {i} ({:?}): {}",
-            o.status,
-            stderr(&o)
-        );
-    }
+    runs_every_time(&dir, 500_000, 32, 40);
 }
 
 /// More threads than the address space holds stacks for are refused before any starts,
@@ -1000,16 +1013,7 @@ fn the_most_threads_a_refusal_offers_run() {
         .and_then(|n| n.parse().ok())
         .unwrap_or_else(|| panic!("no range in: {err}"));
     assert!(most > 16, "{err}");
-    for i in 0..5 {
-        let o = run_limited(&dir, 600_000, most, &format!("out{i}"));
-        no_panic(&o);
-        assert_eq!(
-            o.status.code(),
-            Some(0),
-            "--threads {most}, run {i}: {}",
-            stderr(&o)
-        );
-    }
+    runs_every_time(&dir, 600_000, most, 5);
 }
 
 /// A suite's closed forms are integrated on rayon's pool as it loads, and that pool was
@@ -1021,15 +1025,12 @@ fn the_most_threads_a_refusal_offers_run() {
 fn the_default_pool_is_checked_before_the_suite_loads() {
     let dir = scratch("threads-env");
     file(&dir, "tiny.json", TINY);
-    let o = Command::new("sh")
-        .arg("-c")
-        .arg(format!(
-            "ulimit -v 300000 && RAYON_NUM_THREADS=500 exec {} run tiny.json --out out",
-            env!("CARGO_BIN_EXE_furnace")
-        ))
-        .current_dir(&dir)
-        .output()
-        .unwrap();
+    let o = limited(
+        &dir,
+        300_000,
+        "RAYON_NUM_THREADS=500",
+        "run tiny.json --out out",
+    );
     no_panic(&o);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(
