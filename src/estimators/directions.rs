@@ -3,12 +3,16 @@
 //! so the throughput is multiplied by `f_s / p⊥` (the "weight = f·cos/pdf" of a sample
 //! in solid angle). Directions are local to the geometric normal's frame.
 
-use crate::scene::bsdf::{complete_sample, cosine_direction_on_side, Bsdf, BsdfSample, Transport};
+use crate::scene::bsdf::{
+    complete_sample, cosine_direction_on_side, Bsdf, BsdfSample, Lambertian, Transport,
+};
 use crate::space::sample::cosine_hemisphere_projected_pdf;
 use glam::{DVec2, DVec3};
+use std::any::Any;
 use std::fmt::Debug;
 
-pub trait DirectionSampler: Send + Sync + Debug {
+/// `Any`: so that a walk can tell [`BsdfSampling`] from the rest (see [`Scatter`]).
+pub trait DirectionSampler: Send + Sync + Debug + Any {
     /// Draws the free direction given the fixed one (`ωi` given `ωo` for radiance, `ωo`
     /// given `ωi` for importance), with `f_s(ωi → ωo)` and `p⊥`.
     fn sample(
@@ -82,6 +86,80 @@ impl DirectionSampler for BsdfSampling {
     fn samples_deltas(&self) -> bool {
         true
     }
+}
+
+/// A walk's direction sampler at one vertex's BSDF, read once a vertex: with
+/// [`BsdfSampling`] at the built-in [`Lambertian`] its sample, value and density are
+/// called directly (they inline: pbrt-v4 dispatches its closed set of BSDFs by tag the
+/// same way), anything else through the traits. The numbers are the same either way.
+/// Public only in name, as [`super::rules::Rules`] is (its module is private).
+#[derive(Clone, Copy, Debug)]
+pub struct Scatter<'a> {
+    directions: &'a dyn DirectionSampler,
+    pub(crate) bsdf: &'a dyn Bsdf,
+    lambertian: Option<Lambertian>,
+    by_bsdf: bool,
+}
+
+impl<'a> Scatter<'a> {
+    /// At a vertex whose BSDF is `bsdf`, by value in `lambertian` where it is the
+    /// built-in one (`VertexInfo::lambertian`); `by_bsdf`: whether `directions` is
+    /// [`BsdfSampling`] ([`draws_from_the_bsdf`], read once a path).
+    #[inline(always)]
+    pub(crate) fn new(
+        directions: &'a dyn DirectionSampler,
+        by_bsdf: bool,
+        bsdf: &'a dyn Bsdf,
+        lambertian: Option<Lambertian>,
+    ) -> Self {
+        Self {
+            directions,
+            bsdf,
+            lambertian,
+            by_bsdf,
+        }
+    }
+
+    /// [`DirectionSampler::sample`].
+    #[inline(always)]
+    pub(crate) fn sample(&self, given: DVec3, u: DVec2, mode: Transport) -> Option<BsdfSample> {
+        match self.lambertian.filter(|_| self.by_bsdf) {
+            Some(l) => l.sample(given, u, mode),
+            None => self.directions.sample(self.bsdf, given, u, mode),
+        }
+    }
+
+    /// [`DirectionSampler::pdf`].
+    #[inline(always)]
+    pub(crate) fn pdf(&self, given: DVec3, sampled: DVec3, mode: Transport) -> f64 {
+        match self.lambertian.filter(|_| self.by_bsdf) {
+            Some(l) => l.pdf(given, sampled, mode),
+            None => self.directions.pdf(self.bsdf, given, sampled, mode),
+        }
+    }
+
+    /// [`Bsdf::eval`].
+    #[inline(always)]
+    pub(crate) fn eval(&self, wi: DVec3, wo: DVec3) -> f64 {
+        match &self.lambertian {
+            Some(l) => l.eval(wi, wo),
+            None => self.bsdf.eval(wi, wo),
+        }
+    }
+
+    /// [`Bsdf::eval_adjoint`].
+    #[inline(always)]
+    pub(crate) fn eval_adjoint(&self, wi: DVec3, wo: DVec3) -> f64 {
+        match &self.lambertian {
+            Some(l) => l.eval_adjoint(wi, wo),
+            None => self.bsdf.eval_adjoint(wi, wo),
+        }
+    }
+}
+
+/// Whether `directions` is [`BsdfSampling`], whose directions are the BSDF's own.
+pub(crate) fn draws_from_the_bsdf(directions: &dyn DirectionSampler) -> bool {
+    (directions as &dyn Any).is::<BsdfSampling>()
 }
 
 #[cfg(test)]

@@ -314,8 +314,7 @@ impl ParticleTracer {
         let limit = walk.depth_limit(rules);
         let mut depth = 0;
         // Read once a path: the direction sampler and the roulette.
-        let directions = walk.directions.as_ref();
-        let roulette = walk.roulette_plan();
+        let plan = walk.vertex_plan();
         while let Some(hit) = scene.intersect(&ray, f64::INFINITY) {
             let x = hit.surface;
             let w_came = -ray.direction;
@@ -338,11 +337,11 @@ impl ParticleTracer {
             if walk.skips.dead_bounces && info.black {
                 break;
             }
-            let bsdf = scene.bsdf(&x);
+            let at = plan.at(scene.bsdf(&x), info.lambertian);
             let frame = scene.frame(&x);
             let wc = frame.to_local(w_came);
             // f_s*(ω_n → ω_c) = f_s(ω_c → ω_n).
-            let adjoint = |wn: DVec3| rules.adjoint_bsdf(bsdf, wn, wc);
+            let adjoint = |wn: DVec3| rules.adjoint_bsdf(&at, wn, wc);
             // No connection from a delta vertex (f_s* has no value at the sensor's
             // direction); a landing after one is BSDF sampling's alone.
             let connects_here = connects && !info.delta;
@@ -354,7 +353,7 @@ impl ParticleTracer {
                     let f = adjoint(wn);
                     if f != 0.0 && self.visible(scene, &x, c) {
                         let cos = wn.z.abs();
-                        let p_dir = || directions.pdf(bsdf, wc, wn, Transport::Importance) * cos;
+                        let p_dir = || at.pdf(wc, wn, Transport::Importance) * cos;
                         let g = rules.connection_cosine(cos);
                         let w = self.connection_weight(rules, c.pdf, p_dir);
                         out.add_bounce(c.measurement, depth + 1, beta * f * g * c.importance * w);
@@ -363,7 +362,7 @@ impl ParticleTracer {
             }
             connected = connects_here;
             let u = DVec2::new(r.random(), r.random());
-            let Some(s) = rules.scatter(directions, bsdf, wc, u, Transport::Importance) else {
+            let Some(s) = rules.scatter(&at, wc, u, Transport::Importance) else {
                 break;
             };
             // A delta lobe's adjoint mass comes with the sample (importance mode).
@@ -380,7 +379,7 @@ impl ParticleTracer {
                 out.add(0, f64::NAN);
                 break;
             }
-            match roulette.play(rules, beta / beta0, depth, r.random()) {
+            match plan.roulette.play(rules, beta / beta0, depth, r.random()) {
                 Some(factor) => beta *= factor,
                 None => break,
             }

@@ -254,8 +254,7 @@ impl PathTracer {
         }
         let limit = walk.depth_limit(rules);
         // Read once a path: the direction sampler and the roulette.
-        let directions = walk.directions.as_ref();
-        let roulette = walk.roulette_plan();
+        let plan = walk.vertex_plan();
         let mut ray = sr.ray;
         let mut depth = 0;
         while let Some(hit) = scene.intersect(&ray, f64::INFINITY) {
@@ -271,7 +270,7 @@ impl PathTracer {
             if walk.skips.dead_bounces && info.black {
                 break;
             }
-            let bsdf = scene.bsdf(&x);
+            let at = plan.at(scene.bsdf(&x), info.lambertian);
             let frame = scene.frame(&x);
             let wo_local = frame.to_local(wo);
             // A delta BSDF has no value at a light sample's direction: no next event there,
@@ -284,9 +283,9 @@ impl PathTracer {
                     &x,
                     |wi, mis| {
                         let wi = frame.to_local(wi);
-                        let f = bsdf.eval(wi, wo_local);
+                        let f = at.eval(wi, wo_local);
                         let pdf = if mis && f != 0.0 {
-                            directions.pdf(bsdf, wo_local, wi, Transport::Radiance)
+                            at.pdf(wo_local, wi, Transport::Radiance)
                         } else {
                             0.0
                         };
@@ -299,7 +298,7 @@ impl PathTracer {
                 }
             }
             let u = DVec2::new(rng.random(), rng.random());
-            let Some(s) = rules.scatter(directions, bsdf, wo_local, u, Transport::Radiance) else {
+            let Some(s) = rules.scatter(&at, wo_local, u, Transport::Radiance) else {
                 break;
             };
             beta *= s.value / rules.divisor_pdf(s.pdf);
@@ -310,7 +309,7 @@ impl PathTracer {
                 out.add_bounce(j, depth, f64::NAN);
                 break;
             }
-            match roulette.play(rules, beta / beta0, depth, rng.random()) {
+            match plan.roulette.play(rules, beta / beta0, depth, rng.random()) {
                 Some(factor) => beta *= factor,
                 None => break,
             }

@@ -51,6 +51,18 @@ pub trait SurvivalRule: Send + Sync + Debug {
     fn chosen_per_job(&self) -> bool {
         false
     }
+    /// The threshold `t` where the rule is the weight window `q = min(1, β/t)`
+    /// ([`window_survival`]), so that a walk can apply it without a call.
+    fn window(&self) -> Option<f64> {
+        None
+    }
+}
+
+/// The weight window's survival `q = min(1, β/t)` (clamped to `[0, 1]`): the rule of
+/// [`ThroughputSurvival`] (`t = 1`), [`ThresholdSurvival`] and [`ChosenThreshold`].
+#[inline(always)]
+pub(crate) fn window_survival(throughput: f64, threshold: f64) -> f64 {
+    (throughput / threshold).clamp(0.0, 1.0)
 }
 
 /// `q = min(1, β)`: finite variance whenever every per-bounce factor is < 1.
@@ -59,13 +71,16 @@ pub struct ThroughputSurvival;
 
 impl SurvivalRule for ThroughputSurvival {
     fn survival(&self, throughput: f64, _depth: usize) -> f64 {
-        throughput.clamp(0.0, 1.0)
+        window_survival(throughput, 1.0)
     }
     fn steady_survival(&self, factor: f64) -> f64 {
         factor.min(1.0)
     }
     fn name(&self) -> String {
         "q = min(1, β)".into()
+    }
+    fn window(&self) -> Option<f64> {
+        Some(1.0)
     }
 }
 
@@ -83,13 +98,16 @@ pub struct ThresholdSurvival {
 
 impl SurvivalRule for ThresholdSurvival {
     fn survival(&self, throughput: f64, _depth: usize) -> f64 {
-        (throughput / self.threshold).clamp(0.0, 1.0)
+        window_survival(throughput, self.threshold)
     }
     fn steady_survival(&self, factor: f64) -> f64 {
         factor.min(1.0)
     }
     fn name(&self) -> String {
         format!("q = min(1, β/{})", self.threshold)
+    }
+    fn window(&self) -> Option<f64> {
+        Some(self.threshold)
     }
 }
 
@@ -171,6 +189,9 @@ impl SurvivalRule for ChosenThreshold {
     }
     fn chosen_per_job(&self) -> bool {
         !self.chosen
+    }
+    fn window(&self) -> Option<f64> {
+        Some(self.threshold)
     }
 }
 

@@ -7,9 +7,9 @@
 //!
 //! `Rules` is public only in name (its module is private): no user can implement it.
 
-use super::directions::DirectionSampler;
+use super::directions::Scatter;
 use super::mis::Heuristic;
-use crate::scene::bsdf::{Bsdf, BsdfSample, Transport};
+use crate::scene::bsdf::{BsdfSample, Transport};
 use glam::{DVec2, DVec3};
 
 /// The factors of the weights of a walk (Veach 1997, ch. 4, 9 and 10). Each default
@@ -63,23 +63,23 @@ pub trait Rules {
     /// The adjoint BSDF `f_s*(ω_n → ω_c) = f_s(ω_c → ω_n)` that scatters importance
     /// (operator-formulation note, "adjoints"; Veach 1997, ch. 5).
     #[inline(always)]
-    fn adjoint_bsdf(&self, bsdf: &dyn Bsdf, wn: DVec3, wc: DVec3) -> f64 {
-        bsdf.eval_adjoint(wn, wc)
+    fn adjoint_bsdf(&self, at: &Scatter<'_>, wn: DVec3, wc: DVec3) -> f64 {
+        at.eval_adjoint(wn, wc)
     }
 
-    /// The direction a walk scatters into at a vertex, drawn by `directions` from `bsdf`
-    /// given the fixed direction (`mode` as in [`Bsdf::sample`]), with `f_s` (or, for a
-    /// delta lobe, its mass) and `p⊥` (or the lobe's probability).
+    /// The direction a walk scatters into at a vertex, drawn by the walk's direction
+    /// sampler from the vertex's BSDF (`at`) given the fixed direction (`mode` as in
+    /// [`crate::scene::bsdf::Bsdf::sample`]), with `f_s` (or, for a delta lobe, its mass)
+    /// and `p⊥` (or the lobe's probability).
     #[inline(always)]
     fn scatter(
         &self,
-        directions: &dyn DirectionSampler,
-        bsdf: &dyn Bsdf,
+        at: &Scatter<'_>,
         given: DVec3,
         u: DVec2,
         mode: Transport,
     ) -> Option<BsdfSample> {
-        directions.sample(bsdf, given, u, mode)
+        at.sample(given, u, mode)
     }
 
     /// The depth at which a walk limited to `max_depth` bounces stops scattering.

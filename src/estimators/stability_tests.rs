@@ -216,3 +216,123 @@ const PINNED: &[(&str, &str, u64)] = &[
     ("disk meter", "forward_bsdf", 0x279c4df6f492c4c9),
     ("disk meter", "depth_off_by_one", 0x9a4e379f1388127b),
 ];
+
+/// A BSDF that forwards to another and hides what it is: the walk reaches it through its
+/// trait object, never inline ([`crate::scene::bsdf::Bsdf::as_lambertian`] is `None`).
+#[derive(Debug)]
+struct Hidden(std::sync::Arc<dyn crate::scene::bsdf::Bsdf>);
+
+impl crate::scene::bsdf::Bsdf for Hidden {
+    fn eval(&self, wi: DVec3, wo: DVec3) -> f64 {
+        self.0.eval(wi, wo)
+    }
+    fn sample(
+        &self,
+        given: DVec3,
+        u: glam::DVec2,
+        mode: crate::scene::bsdf::Transport,
+    ) -> Option<crate::scene::bsdf::BsdfSample> {
+        self.0.sample(given, u, mode)
+    }
+    fn pdf(&self, given: DVec3, sampled: DVec3, mode: crate::scene::bsdf::Transport) -> f64 {
+        self.0.pdf(given, sampled, mode)
+    }
+    fn albedo(&self, wi: DVec3) -> f64 {
+        self.0.albedo(wi)
+    }
+    fn is_reciprocal(&self) -> bool {
+        self.0.is_reciprocal()
+    }
+    fn is_black(&self) -> bool {
+        self.0.is_black()
+    }
+    fn name(&self) -> &'static str {
+        self.0.name()
+    }
+}
+
+/// A survival rule that forwards to another and hides that it is a weight window
+/// ([`SurvivalRule::window`] is `None`): the walk calls it.
+#[derive(Debug)]
+struct HiddenRule(std::sync::Arc<dyn SurvivalRule>);
+
+impl SurvivalRule for HiddenRule {
+    fn survival(&self, throughput: f64, depth: usize) -> f64 {
+        self.0.survival(throughput, depth)
+    }
+    fn steady_survival(&self, factor: f64) -> f64 {
+        self.0.steady_survival(factor)
+    }
+    fn name(&self) -> String {
+        self.0.name()
+    }
+}
+
+/// The walk's shortcuts (the built-in Lambertian called inline, a weight-window roulette
+/// applied without a call) give the numbers of the trait objects they stand for, bit for
+/// bit, for every tracer and next-event mode, on both scenes of the pins.
+#[test]
+fn the_inline_lambertian_and_window_give_the_trait_objects_numbers() {
+    use crate::scene::{PrimitiveId, SceneBuilder};
+    let furnace = furnace_sphere(1.0, 1.0, 0.6).unwrap();
+    let disk = PlaneUnderDisk::new(0.5, 1.5, 2.0, 0.7, 10.0).unwrap();
+    let hide = |scene: &Scene| {
+        let mut b = SceneBuilder::new();
+        for p in scene.primitives() {
+            let mut p = p.clone();
+            p.bsdf = std::sync::Arc::new(Hidden(p.bsdf.clone()));
+            b.add(p);
+        }
+        b.build().unwrap()
+    };
+    let cam = camera(DVec3::new(0.1, 0.2, -0.3), DVec3::new(0.3, -1.0, 0.2));
+    let meter = IrradianceMeter::new(
+        disk.scene(),
+        PlaneUnderDisk::PLANE,
+        DiskRegion::new(DVec3::new(0.2, 0.0, 0.0), DVec3::Z, 0.5).unwrap(),
+    )
+    .unwrap();
+    let scenes: [(&Scene, &dyn Sensor); 2] = [(furnace.scene(), &cam), (disk.scene(), &meter)];
+    let hidden_roulette = || {
+        let rr = RussianRoulette::default();
+        Some(RussianRoulette::new(rr.start_depth, HiddenRule(rr.rule)))
+    };
+    let tracers: Vec<(Box<dyn Estimator>, Box<dyn Estimator>)> = vec![
+        (
+            Box::new(PathTracer::bsdf()),
+            Box::new(PathTracer::bsdf().with_roulette(hidden_roulette())),
+        ),
+        (
+            Box::new(PathTracer::nee()),
+            Box::new(PathTracer::nee().with_roulette(hidden_roulette())),
+        ),
+        (
+            Box::new(PathTracer::mis_power()),
+            Box::new(PathTracer::mis_power().with_roulette(hidden_roulette())),
+        ),
+        (
+            Box::new(ParticleTracer::connect()),
+            Box::new(ParticleTracer::connect().with_roulette(hidden_roulette())),
+        ),
+        (
+            Box::new(ParticleTracer::mis_power()),
+            Box::new(ParticleTracer::mis_power().with_roulette(hidden_roulette())),
+        ),
+    ];
+    for (scene, sensor) in scenes {
+        // The shortcut is taken in the scene as built, not in the hidden one.
+        let hidden = hide(scene);
+        let lambertian = PrimitiveId(0);
+        assert!(scene.vertex_info(lambertian).lambertian.is_some());
+        assert!(hidden.vertex_info(lambertian).lambertian.is_none());
+        for (inline, called) in &tracers {
+            assert_eq!(
+                fingerprint(scene, sensor, inline.as_ref(), 3_000),
+                fingerprint(&hidden, sensor, called.as_ref(), 3_000),
+                "{}",
+                inline.name()
+            );
+        }
+    }
+    assert_eq!(RussianRoulette::default().rule.window(), Some(0.1));
+}

@@ -24,11 +24,12 @@
 //! scenes (vertices are counted, not rays: a scene of costlier rays costs more). The
 //! pilots do not answer Ctrl-C; the job's sampling does.
 
+use super::directions::Scatter;
 use super::rules::Rules;
 use super::walk::Walk;
-use super::{DirectionSampler, RussianRoulette, Splats, ThresholdSurvival, TuningJob};
+use super::{RussianRoulette, Splats, ThresholdSurvival, TuningJob};
 use crate::runner::{Plan, Sampler};
-use crate::scene::bsdf::{Bsdf, BsdfSample, Transport};
+use crate::scene::bsdf::{BsdfSample, Transport};
 use crate::sensors::Sensor;
 use crate::Generator;
 use glam::{DVec2, DVec3};
@@ -69,8 +70,7 @@ impl Rules for Counting {
     #[inline(always)]
     fn scatter(
         &self,
-        directions: &dyn DirectionSampler,
-        bsdf: &dyn Bsdf,
+        at: &Scatter<'_>,
         given: DVec3,
         u: DVec2,
         mode: Transport,
@@ -79,7 +79,7 @@ impl Rules for Counting {
             return None;
         }
         self.visited.set(self.visited.get() + 1);
-        directions.sample(bsdf, given, u, mode)
+        at.sample(given, u, mode)
     }
 }
 

@@ -9,14 +9,17 @@
 //! sample's weight is its `value/pdf`, the masses of the drawn lobe (Veach 1997, §5.2 and
 //! §9.2). A direction sampler that cannot draw deltas makes its tracer not applicable.
 
-use super::directions::{BsdfSampling, DirectionSampler, UniformProjected};
+use super::directions::{
+    draws_from_the_bsdf, BsdfSampling, DirectionSampler, Scatter, UniformProjected,
+};
 use super::estimate::Diagnostic;
 use super::mis::Heuristic;
 use super::options::Skips;
-use super::roulette::{ChosenThreshold, RussianRoulette, SurvivalRule};
+use super::roulette::{window_survival, ChosenThreshold, RussianRoulette, SurvivalRule};
 use super::rules::Rules;
 use super::tuning::{Counting, Pilot};
 use super::Splats;
+use crate::scene::bsdf::{Bsdf, Lambertian};
 use crate::scene::Scene;
 use crate::Generator;
 use glam::DVec2;
@@ -76,15 +79,19 @@ impl Walk {
         }
     }
 
-    /// The roulette's start depth and rule, read once (a path reads them once, not per
-    /// bounce).
+    /// What a path reads of this walk at its scattering vertices, read once a path.
     #[inline]
-    pub(crate) fn roulette_plan(&self) -> RoulettePlan<'_> {
-        RoulettePlan(
-            self.roulette
-                .as_ref()
-                .map(|rr| (rr.start_depth, rr.rule.as_ref())),
-        )
+    pub(crate) fn vertex_plan(&self) -> VertexPlan<'_> {
+        let directions = self.directions.as_ref();
+        VertexPlan {
+            directions,
+            by_bsdf: draws_from_the_bsdf(directions),
+            roulette: RoulettePlan(self.roulette.as_ref().map(|rr| {
+                let rule = rr.rule.as_ref();
+                let survival = rule.window().map_or(Survival::Rule(rule), Survival::Window);
+                (rr.start_depth, survival)
+            })),
+        }
     }
 
     /// This walk with its roulette threshold chosen for a job by `pilot` (see
@@ -156,10 +163,40 @@ impl Walk {
     }
 }
 
+/// A walk's options at a scattering vertex, as read once a path ([`Walk::vertex_plan`]):
+/// the direction sampler, whether it is [`BsdfSampling`], and the roulette.
+#[derive(Clone, Copy)]
+pub(crate) struct VertexPlan<'a> {
+    directions: &'a dyn DirectionSampler,
+    by_bsdf: bool,
+    pub(crate) roulette: RoulettePlan<'a>,
+}
+
+impl VertexPlan<'_> {
+    /// The walk's direction sampler at a vertex of BSDF `bsdf` (`lambertian`: the same,
+    /// by value, where it is the built-in one).
+    #[inline(always)]
+    pub(crate) fn at<'b>(
+        &'b self,
+        bsdf: &'b dyn Bsdf,
+        lambertian: Option<Lambertian>,
+    ) -> Scatter<'b> {
+        Scatter::new(self.directions, self.by_bsdf, bsdf, lambertian)
+    }
+}
+
 /// A walk's Russian roulette as read once: its start depth and survival rule (`None`:
 /// no roulette).
 #[derive(Clone, Copy)]
-pub(crate) struct RoulettePlan<'a>(Option<(usize, &'a dyn SurvivalRule)>);
+pub(crate) struct RoulettePlan<'a>(Option<(usize, Survival<'a>)>);
+
+/// A survival rule as a walk applies it: a weight window by its threshold, without a
+/// call ([`SurvivalRule::window`]), or any other rule through its trait object.
+#[derive(Clone, Copy)]
+enum Survival<'a> {
+    Window(f64),
+    Rule(&'a dyn SurvivalRule),
+}
 
 impl RoulettePlan<'_> {
     /// Plays Russian roulette after `depth` bounces at relative throughput `relative`:
@@ -179,7 +216,10 @@ impl RoulettePlan<'_> {
         if depth < start_depth {
             return Some(1.0);
         }
-        let q = rule.survival(relative, depth);
+        let q = match rule {
+            Survival::Window(t) => window_survival(relative, t),
+            Survival::Rule(rule) => rule.survival(relative, depth),
+        };
         if u >= q || q.is_nan() {
             return None;
         }

@@ -1,7 +1,7 @@
 //! The scene: primitives (shape, BSDF, optional emission), delta lights, ray casting
 //! `x_M(x, ω)` and the per-point quantities `Le(x, ω)` and `f_s(x, ωi → ωo)`.
 
-use super::bsdf::Bsdf;
+use super::bsdf::{Bsdf, Lambertian};
 use super::emitter::{DeltaIncidence, DeltaLight, Emission};
 use super::features::SceneFeatures;
 use super::shape::{Shape, ShapeHit};
@@ -73,13 +73,15 @@ impl Radiance {
 /// What a walk reads of a primitive at every vertex, read once at build so that a
 /// bounce takes it with one lookup and no call: its [`Radiance`], whether
 /// [`Scene::select_emitter`] can pick it (`Φ_k / Σ Φ ≠ 0`), and its BSDF's
-/// [`Bsdf::is_black`] and [`Bsdf::is_delta`].
+/// [`Bsdf::is_black`] and [`Bsdf::is_delta`], and the BSDF by value where it is the
+/// built-in [`Lambertian`] ([`Bsdf::as_lambertian`]), whose calls then inline.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct VertexInfo {
     pub(crate) radiance: Radiance,
     pub(crate) selectable: bool,
     pub(crate) black: bool,
     pub(crate) delta: bool,
+    pub(crate) lambertian: Option<Lambertian>,
 }
 
 /// A scene; build one with [`crate::scene::SceneBuilder`] or take a named scene.
@@ -401,6 +403,7 @@ mod tests {
             assert_eq!(info.selectable, scene.emitter_pmf(PrimitiveId(k)) != 0.0);
             assert_eq!(info.black, p.bsdf.is_black());
             assert_eq!(info.delta, p.bsdf.is_delta());
+            assert_eq!(info.lambertian, p.bsdf.as_lambertian().copied());
         }
         let mut b = SceneBuilder::new();
         b.add(Primitive::new(disk(0.0), Black).emitting(DiffuseEmission::new(1.0).unwrap()));

@@ -5,34 +5,32 @@
 //! the correct refraction weights are `(η_g/η_d)²` for radiance and 1 for importance
 //! (Veach 1997, §5.2).
 
-use super::super::directions::DirectionSampler;
-use crate::scene::bsdf::{Bsdf, BsdfSample, SmoothDielectric, Transport};
+use super::super::directions::Scatter;
+use crate::scene::bsdf::{BsdfSample, SmoothDielectric, Transport};
 use glam::{DVec2, DVec3};
 
 /// The correct sample and, where it is a refraction by a dielectric, `η_d/η_g`.
 fn refraction(
-    directions: &dyn DirectionSampler,
-    bsdf: &dyn Bsdf,
+    at: &Scatter<'_>,
     given: DVec3,
     u: DVec2,
     mode: Transport,
 ) -> (Option<BsdfSample>, Option<f64>) {
-    let s = directions.sample(bsdf, given, u, mode);
+    let s = at.sample(given, u, mode);
     let refracted = s.is_some_and(|s| s.delta && s.direction.z * given.z < 0.0);
-    let eta = bsdf.as_dielectric().and_then(|d| d.interface(given));
+    let eta = at.bsdf.as_dielectric().and_then(|d| d.interface(given));
     (s, eta.filter(|_| refracted).map(|i| i.relative_eta))
 }
 
 /// The importance walk's refraction weight multiplied by `factor(η_d/η_g)`.
 pub(super) fn importance_refraction_times(
-    directions: &dyn DirectionSampler,
-    bsdf: &dyn Bsdf,
+    at: &Scatter<'_>,
     given: DVec3,
     u: DVec2,
     mode: Transport,
     factor: impl Fn(f64) -> f64,
 ) -> Option<BsdfSample> {
-    let (s, refr) = refraction(directions, bsdf, given, u, mode);
+    let (s, refr) = refraction(at, given, u, mode);
     match (s, refr) {
         (Some(s), Some(eta_rel)) if mode == Transport::Importance => Some(BsdfSample {
             value: s.value * factor(eta_rel),
@@ -47,14 +45,13 @@ pub(super) fn importance_refraction_times(
 /// light on the back. The weights stay those of the lobes; the lobes' probabilities
 /// (that is, the reflectance the walk scatters by) are wrong on the back side.
 pub(super) fn fresnel_front_side(
-    directions: &dyn DirectionSampler,
-    bsdf: &dyn Bsdf,
+    at: &Scatter<'_>,
     given: DVec3,
     u: DVec2,
     mode: Transport,
 ) -> Option<BsdfSample> {
-    let Some(d) = bsdf.as_dielectric() else {
-        return directions.sample(bsdf, given, u, mode);
+    let Some(d) = at.bsdf.as_dielectric() else {
+        return at.sample(given, u, mode);
     };
     let i = d.interface(given)?;
     let wrong = d
@@ -67,16 +64,15 @@ pub(super) fn fresnel_front_side(
 /// A dielectric sample in which total internal reflection ends the walk (as if the
 /// missing refracted direction were absorption).
 pub(super) fn tir_absorbs(
-    directions: &dyn DirectionSampler,
-    bsdf: &dyn Bsdf,
+    at: &Scatter<'_>,
     given: DVec3,
     u: DVec2,
     mode: Transport,
 ) -> Option<BsdfSample> {
-    if let Some(d) = bsdf.as_dielectric() {
+    if let Some(d) = at.bsdf.as_dielectric() {
         d.interface(given)?.refracted?;
     }
-    directions.sample(bsdf, given, u, mode)
+    at.sample(given, u, mode)
 }
 
 /// The two lobes drawn with reflectance `f` (weights 1 and the mode's refraction weight).

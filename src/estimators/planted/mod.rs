@@ -13,14 +13,14 @@ mod slowdown;
 pub use bug::PlantedBug;
 pub use slowdown::Slowdown;
 
-use super::directions::DirectionSampler;
+use super::directions::Scatter;
 use super::estimate::Diagnostic;
 use super::estimator::{Applicability, Estimator, Tuned, TuningJob};
 use super::mis::Heuristic;
 use super::rules::Rules;
 use super::splats::Splats;
 use super::{ParticleTracer, PathTracer};
-use crate::scene::bsdf::{Bsdf, BsdfSample, Transport};
+use crate::scene::bsdf::{BsdfSample, Transport};
 use crate::scene::Scene;
 use crate::sensors::Sensor;
 use crate::Generator;
@@ -262,8 +262,8 @@ planted!(
     ForwardBsdfInAdjoint, ParticleTracer, ParticleTracer::connect(),
     |_me| PlantedBug::ForwardBsdfInAdjoint,
     {
-        fn adjoint_bsdf(&self, bsdf: &dyn Bsdf, wn: DVec3, wc: DVec3) -> f64 {
-            bsdf.eval(wn, wc)
+        fn adjoint_bsdf(&self, at: &Scatter<'_>, wn: DVec3, wc: DVec3) -> f64 {
+            at.eval(wn, wc)
         }
     }
 );
@@ -291,13 +291,12 @@ planted!(
     {
         fn scatter(
             &self,
-            directions: &dyn DirectionSampler,
-            bsdf: &dyn Bsdf,
+            at: &Scatter<'_>,
             given: DVec3,
             u: DVec2,
             mode: Transport,
         ) -> Option<BsdfSample> {
-            dielectric::importance_refraction_times(directions, bsdf, given, u, mode, |e| 1.0 / (e * e))
+            dielectric::importance_refraction_times(at, given, u, mode, |e| 1.0 / (e * e))
         }
     }
 );
@@ -311,13 +310,12 @@ planted!(
     {
         fn scatter(
             &self,
-            directions: &dyn DirectionSampler,
-            bsdf: &dyn Bsdf,
+            at: &Scatter<'_>,
             given: DVec3,
             u: DVec2,
             mode: Transport,
         ) -> Option<BsdfSample> {
-            dielectric::importance_refraction_times(directions, bsdf, given, u, mode, |e| e * e)
+            dielectric::importance_refraction_times(at, given, u, mode, |e| e * e)
         }
     }
 );
@@ -332,13 +330,12 @@ planted!(
     {
         fn scatter(
             &self,
-            directions: &dyn DirectionSampler,
-            bsdf: &dyn Bsdf,
+            at: &Scatter<'_>,
             given: DVec3,
             u: DVec2,
             mode: Transport,
         ) -> Option<BsdfSample> {
-            dielectric::fresnel_front_side(directions, bsdf, given, u, mode)
+            dielectric::fresnel_front_side(at, given, u, mode)
         }
     }
 );
@@ -351,13 +348,12 @@ planted!(
     {
         fn scatter(
             &self,
-            directions: &dyn DirectionSampler,
-            bsdf: &dyn Bsdf,
+            at: &Scatter<'_>,
             given: DVec3,
             u: DVec2,
             mode: Transport,
         ) -> Option<BsdfSample> {
-            dielectric::tir_absorbs(directions, bsdf, given, u, mode)
+            dielectric::tir_absorbs(at, given, u, mode)
         }
     }
 );

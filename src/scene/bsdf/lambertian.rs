@@ -55,6 +55,9 @@ impl Bsdf for Lambertian {
     fn is_reciprocal(&self) -> bool {
         true
     }
+    fn as_lambertian(&self) -> Option<&Lambertian> {
+        Some(self)
+    }
     fn is_black(&self) -> bool {
         self.albedo == 0.0
     }

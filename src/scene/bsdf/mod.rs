@@ -113,6 +113,12 @@ pub trait Bsdf: Send + Sync + Debug {
         None
     }
 
+    /// The BSDF as a [`Lambertian`], where it is one, so that a walk can call it without
+    /// indirection (a wrapper that changes any of its values must leave this `None`).
+    fn as_lambertian(&self) -> Option<&Lambertian> {
+        None
+    }
+
     /// Short name for reports and [`crate::scene::SceneFeatures`].
     fn name(&self) -> &'static str;
 }
