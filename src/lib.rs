@@ -85,3 +85,12 @@ pub mod space;
 pub mod stats;
 pub mod study;
 pub mod suite;
+
+/// The argument of the trait methods only the crate's own types implement (the walk's
+/// shortcuts: [`scene::bsdf::Bsdf::as_lambertian`], `SurvivalRule::window`,
+/// `DirectionSampler::draws_from_the_bsdf`): it cannot be named outside the crate, so no
+/// other implementation can override them, nor a wrapper forward them.
+pub(crate) mod sealed {
+    #[derive(Clone, Copy, Debug)]
+    pub struct Only;
+}

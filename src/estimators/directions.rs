@@ -6,13 +6,12 @@
 use crate::scene::bsdf::{
     complete_sample, cosine_direction_on_side, Bsdf, BsdfSample, Lambertian, Transport,
 };
+use crate::sealed::Only;
 use crate::space::sample::cosine_hemisphere_projected_pdf;
 use glam::{DVec2, DVec3};
-use std::any::Any;
 use std::fmt::Debug;
 
-/// `Any`: so that a walk can tell [`BsdfSampling`] from the rest (see [`Scatter`]).
-pub trait DirectionSampler: Send + Sync + Debug + Any {
+pub trait DirectionSampler: Send + Sync + Debug {
     /// Draws the free direction given the fixed one (`ωi` given `ωo` for radiance, `ωo`
     /// given `ωi` for importance), with `f_s(ωi → ωo)` and `p⊥`.
     fn sample(
@@ -28,6 +27,13 @@ pub trait DirectionSampler: Send + Sync + Debug + Any {
     /// Whether it draws the directions of delta BSDFs ([`Bsdf::is_delta`]); one that
     /// does not returns nothing but zero-valued directions there.
     fn samples_deltas(&self) -> bool {
+        false
+    }
+    /// Whether this is [`BsdfSampling`], whose directions and densities are the BSDF's
+    /// own (so that a walk may call a built-in BSDF's directly, see [`Scatter`]). Sealed
+    /// ([`crate::sealed`]): no other sampler can claim it.
+    #[doc(hidden)]
+    fn draws_from_the_bsdf(&self, _: Only) -> bool {
         false
     }
 }
@@ -86,6 +92,9 @@ impl DirectionSampler for BsdfSampling {
     fn samples_deltas(&self) -> bool {
         true
     }
+    fn draws_from_the_bsdf(&self, _: Only) -> bool {
+        true
+    }
 }
 
 /// A walk's direction sampler at one vertex's BSDF, read once a vertex: with
@@ -96,7 +105,7 @@ impl DirectionSampler for BsdfSampling {
 #[derive(Clone, Copy, Debug)]
 pub struct Scatter<'a> {
     directions: &'a dyn DirectionSampler,
-    pub(crate) bsdf: &'a dyn Bsdf,
+    bsdf: &'a dyn Bsdf,
     lambertian: Option<Lambertian>,
     by_bsdf: bool,
 }
@@ -104,7 +113,7 @@ pub struct Scatter<'a> {
 impl<'a> Scatter<'a> {
     /// At a vertex whose BSDF is `bsdf`, by value in `lambertian` where it is the
     /// built-in one (`VertexInfo::lambertian`); `by_bsdf`: whether `directions` is
-    /// [`BsdfSampling`] ([`draws_from_the_bsdf`], read once a path).
+    /// [`BsdfSampling`] ([`DirectionSampler::draws_from_the_bsdf`], read once a path).
     #[inline(always)]
     pub(crate) fn new(
         directions: &'a dyn DirectionSampler,
@@ -118,6 +127,12 @@ impl<'a> Scatter<'a> {
             lambertian,
             by_bsdf,
         }
+    }
+
+    /// The vertex's BSDF.
+    #[inline(always)]
+    pub(crate) fn bsdf(&self) -> &'a dyn Bsdf {
+        self.bsdf
     }
 
     /// [`DirectionSampler::sample`].
@@ -155,11 +170,6 @@ impl<'a> Scatter<'a> {
             None => self.bsdf.eval_adjoint(wi, wo),
         }
     }
-}
-
-/// Whether `directions` is [`BsdfSampling`], whose directions are the BSDF's own.
-pub(crate) fn draws_from_the_bsdf(directions: &dyn DirectionSampler) -> bool {
-    (directions as &dyn Any).is::<BsdfSampling>()
 }
 
 #[cfg(test)]

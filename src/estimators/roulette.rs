@@ -33,6 +33,7 @@
 
 use super::estimate::Diagnostic;
 use crate::scene::Scene;
+use crate::sealed::Only;
 use glam::DVec3;
 use std::fmt::Debug;
 use std::sync::Arc;
@@ -51,9 +52,12 @@ pub trait SurvivalRule: Send + Sync + Debug {
     fn chosen_per_job(&self) -> bool {
         false
     }
-    /// The threshold `t` where the rule is the weight window `q = min(1, β/t)`
-    /// ([`window_survival`]), so that a walk can apply it without a call.
-    fn window(&self) -> Option<f64> {
+    /// The threshold `t` where the rule is one of the crate's weight windows
+    /// `q = min(1, β/t)` ([`window_survival`]): the walk then applies that formula and
+    /// never calls [`SurvivalRule::survival`]. Sealed ([`crate::sealed`]): no other rule
+    /// can claim it.
+    #[doc(hidden)]
+    fn window(&self, _: Only) -> Option<f64> {
         None
     }
 }
@@ -79,7 +83,7 @@ impl SurvivalRule for ThroughputSurvival {
     fn name(&self) -> String {
         "q = min(1, β)".into()
     }
-    fn window(&self) -> Option<f64> {
+    fn window(&self, _: Only) -> Option<f64> {
         Some(1.0)
     }
 }
@@ -106,7 +110,7 @@ impl SurvivalRule for ThresholdSurvival {
     fn name(&self) -> String {
         format!("q = min(1, β/{})", self.threshold)
     }
-    fn window(&self) -> Option<f64> {
+    fn window(&self, _: Only) -> Option<f64> {
         Some(self.threshold)
     }
 }
@@ -190,7 +194,7 @@ impl SurvivalRule for ChosenThreshold {
     fn chosen_per_job(&self) -> bool {
         !self.chosen
     }
-    fn window(&self) -> Option<f64> {
+    fn window(&self, _: Only) -> Option<f64> {
         Some(self.threshold)
     }
 }

@@ -217,14 +217,29 @@ const PINNED: &[(&str, &str, u64)] = &[
     ("disk meter", "depth_off_by_one", 0x9a4e379f1388127b),
 ];
 
-/// A BSDF that forwards to another and hides what it is: the walk reaches it through its
-/// trait object, never inline ([`crate::scene::bsdf::Bsdf::as_lambertian`] is `None`).
+/// A BSDF that forwards every method to another but hides what it is: the walk reaches
+/// it through its trait object, never inline (`Bsdf::as_lambertian` is `None`).
 #[derive(Debug)]
 struct Hidden(std::sync::Arc<dyn crate::scene::bsdf::Bsdf>);
 
 impl crate::scene::bsdf::Bsdf for Hidden {
     fn eval(&self, wi: DVec3, wo: DVec3) -> f64 {
         self.0.eval(wi, wo)
+    }
+    fn eval_adjoint(&self, wi: DVec3, wo: DVec3) -> f64 {
+        self.0.eval_adjoint(wi, wo)
+    }
+    fn eval_pair(&self, given: DVec3, sampled: DVec3, mode: crate::scene::bsdf::Transport) -> f64 {
+        self.0.eval_pair(given, sampled, mode)
+    }
+    fn conserves_energy(&self) -> bool {
+        self.0.conserves_energy()
+    }
+    fn is_delta(&self) -> bool {
+        self.0.is_delta()
+    }
+    fn as_dielectric(&self) -> Option<&crate::scene::bsdf::SmoothDielectric> {
+        self.0.as_dielectric()
     }
     fn sample(
         &self,
@@ -266,6 +281,9 @@ impl SurvivalRule for HiddenRule {
     fn name(&self) -> String {
         self.0.name()
     }
+    fn chosen_per_job(&self) -> bool {
+        self.0.chosen_per_job()
+    }
 }
 
 /// The walk's shortcuts (the built-in Lambertian called inline, a weight-window roulette
@@ -297,7 +315,23 @@ fn the_inline_lambertian_and_window_give_the_trait_objects_numbers() {
         let rr = RussianRoulette::default();
         Some(RussianRoulette::new(rr.start_depth, HiddenRule(rr.rule)))
     };
+    // q = min(1, β) (a window of t = 1) from bounce 2.
+    let throughput = || RussianRoulette::new(2, ThroughputSurvival);
+    let hidden_throughput = || RussianRoulette::new(2, HiddenRule(throughput().rule));
     let tracers: Vec<(Box<dyn Estimator>, Box<dyn Estimator>)> = vec![
+        (
+            // Uniform directions: never the inline Lambertian (on both sides).
+            Box::new(PathTracer::uniform()),
+            Box::new(PathTracer::uniform().with_roulette(hidden_roulette())),
+        ),
+        (
+            Box::new(PathTracer::bsdf().with_roulette(Some(throughput()))),
+            Box::new(PathTracer::bsdf().with_roulette(Some(hidden_throughput()))),
+        ),
+        (
+            Box::new(PathTracer::mis_balance()),
+            Box::new(PathTracer::mis_balance().with_roulette(hidden_roulette())),
+        ),
         (
             Box::new(PathTracer::bsdf()),
             Box::new(PathTracer::bsdf().with_roulette(hidden_roulette())),
@@ -334,5 +368,18 @@ fn the_inline_lambertian_and_window_give_the_trait_objects_numbers() {
             );
         }
     }
-    assert_eq!(RussianRoulette::default().rule.window(), Some(0.1));
+    // The shortcuts' conditions: BSDF sampling is told from the rest, the built-in rules
+    // are windows and a forwarding one is not, and a wrapper of a Lambertian (a planted
+    // defect) is not taken for one.
+    use crate::sealed::Only;
+    assert!(BsdfSampling.draws_from_the_bsdf(Only) && !UniformProjected.draws_from_the_bsdf(Only));
+    assert_eq!(RussianRoulette::default().rule.window(Only), Some(0.1));
+    assert_eq!(ThroughputSurvival.window(Only), Some(1.0));
+    assert_eq!(HiddenRule(throughput().rule).window(Only), None);
+    let planted = crate::components::planted::PlantedBsdf {
+        bsdf: crate::scene::bsdf::Lambertian::new(0.5).unwrap(),
+        defect: crate::components::planted::BsdfDefect::ForwardAdjoint,
+    };
+    use crate::scene::bsdf::Bsdf;
+    assert!(planted.as_lambertian(Only).is_none());
 }

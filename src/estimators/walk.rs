@@ -9,9 +9,7 @@
 //! sample's weight is its `value/pdf`, the masses of the drawn lobe (Veach 1997, §5.2 and
 //! §9.2). A direction sampler that cannot draw deltas makes its tracer not applicable.
 
-use super::directions::{
-    draws_from_the_bsdf, BsdfSampling, DirectionSampler, Scatter, UniformProjected,
-};
+use super::directions::{BsdfSampling, DirectionSampler, Scatter, UniformProjected};
 use super::estimate::Diagnostic;
 use super::mis::Heuristic;
 use super::options::Skips;
@@ -85,10 +83,12 @@ impl Walk {
         let directions = self.directions.as_ref();
         VertexPlan {
             directions,
-            by_bsdf: draws_from_the_bsdf(directions),
+            by_bsdf: directions.draws_from_the_bsdf(crate::sealed::Only),
             roulette: RoulettePlan(self.roulette.as_ref().map(|rr| {
                 let rule = rr.rule.as_ref();
-                let survival = rule.window().map_or(Survival::Rule(rule), Survival::Window);
+                let survival = rule
+                    .window(crate::sealed::Only)
+                    .map_or(Survival::Rule(rule), Survival::Window);
                 (rr.start_depth, survival)
             })),
         }

@@ -148,7 +148,7 @@ impl SceneBuilder {
                 selectable: pmf != 0.0,
                 black: p.bsdf.is_black(),
                 delta: p.bsdf.is_delta(),
-                lambertian: p.bsdf.as_lambertian().copied(),
+                lambertian: p.bsdf.as_lambertian(crate::sealed::Only).copied(),
             })
             .collect();
         let pdf_area = self.primitives.iter().map(|p| p.shape.pdf_area()).collect();

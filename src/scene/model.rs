@@ -403,7 +403,10 @@ mod tests {
             assert_eq!(info.selectable, scene.emitter_pmf(PrimitiveId(k)) != 0.0);
             assert_eq!(info.black, p.bsdf.is_black());
             assert_eq!(info.delta, p.bsdf.is_delta());
-            assert_eq!(info.lambertian, p.bsdf.as_lambertian().copied());
+            assert_eq!(
+                info.lambertian,
+                p.bsdf.as_lambertian(crate::sealed::Only).copied()
+            );
         }
         let mut b = SceneBuilder::new();
         b.add(Primitive::new(disk(0.0), Black).emitting(DiffuseEmission::new(1.0).unwrap()));

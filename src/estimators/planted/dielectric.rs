@@ -18,7 +18,7 @@ fn refraction(
 ) -> (Option<BsdfSample>, Option<f64>) {
     let s = at.sample(given, u, mode);
     let refracted = s.is_some_and(|s| s.delta && s.direction.z * given.z < 0.0);
-    let eta = at.bsdf.as_dielectric().and_then(|d| d.interface(given));
+    let eta = at.bsdf().as_dielectric().and_then(|d| d.interface(given));
     (s, eta.filter(|_| refracted).map(|i| i.relative_eta))
 }
 
@@ -50,7 +50,7 @@ pub(super) fn fresnel_front_side(
     u: DVec2,
     mode: Transport,
 ) -> Option<BsdfSample> {
-    let Some(d) = at.bsdf.as_dielectric() else {
+    let Some(d) = at.bsdf().as_dielectric() else {
         return at.sample(given, u, mode);
     };
     let i = d.interface(given)?;
@@ -69,7 +69,7 @@ pub(super) fn tir_absorbs(
     u: DVec2,
     mode: Transport,
 ) -> Option<BsdfSample> {
-    if let Some(d) = at.bsdf.as_dielectric() {
+    if let Some(d) = at.bsdf().as_dielectric() {
         d.interface(given)?.refracted?;
     }
     at.sample(given, u, mode)

@@ -55,7 +55,7 @@ impl Bsdf for Lambertian {
     fn is_reciprocal(&self) -> bool {
         true
     }
-    fn as_lambertian(&self) -> Option<&Lambertian> {
+    fn as_lambertian(&self, _: crate::sealed::Only) -> Option<&Lambertian> {
         Some(self)
     }
     fn is_black(&self) -> bool {

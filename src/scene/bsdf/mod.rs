@@ -113,9 +113,11 @@ pub trait Bsdf: Send + Sync + Debug {
         None
     }
 
-    /// The BSDF as a [`Lambertian`], where it is one, so that a walk can call it without
-    /// indirection (a wrapper that changes any of its values must leave this `None`).
-    fn as_lambertian(&self) -> Option<&Lambertian> {
+    /// The BSDF as a [`Lambertian`] where it is the built-in one, so that a walk can call
+    /// it without indirection. Sealed ([`crate::sealed`]): no other implementation, a
+    /// wrapper least of all, can claim to be a Lambertian.
+    #[doc(hidden)]
+    fn as_lambertian(&self, _: crate::sealed::Only) -> Option<&Lambertian> {
         None
     }
 
