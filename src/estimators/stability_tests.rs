@@ -311,48 +311,30 @@ fn the_inline_lambertian_and_window_give_the_trait_objects_numbers() {
     )
     .unwrap();
     let scenes: [(&Scene, &dyn Sensor); 2] = [(furnace.scene(), &cam), (disk.scene(), &meter)];
-    let hidden_roulette = || {
-        let rr = RussianRoulette::default();
-        Some(RussianRoulette::new(rr.start_depth, HiddenRule(rr.rule)))
+    // Each tracer beside itself with its roulette's rule behind a `HiddenRule`.
+    let hide_rule = |rr: &Option<RussianRoulette>| {
+        rr.clone()
+            .map(|r| RussianRoulette::new(r.start_depth, HiddenRule(r.rule)))
     };
-    // q = min(1, β) (a window of t = 1) from bounce 2.
-    let throughput = || RussianRoulette::new(2, ThroughputSurvival);
-    let hidden_throughput = || RussianRoulette::new(2, HiddenRule(throughput().rule));
-    let tracers: Vec<(Box<dyn Estimator>, Box<dyn Estimator>)> = vec![
-        (
-            // Uniform directions: never the inline Lambertian (on both sides).
-            Box::new(PathTracer::uniform()),
-            Box::new(PathTracer::uniform().with_roulette(hidden_roulette())),
-        ),
-        (
-            Box::new(PathTracer::bsdf().with_roulette(Some(throughput()))),
-            Box::new(PathTracer::bsdf().with_roulette(Some(hidden_throughput()))),
-        ),
-        (
-            Box::new(PathTracer::mis_balance()),
-            Box::new(PathTracer::mis_balance().with_roulette(hidden_roulette())),
-        ),
-        (
-            Box::new(PathTracer::bsdf()),
-            Box::new(PathTracer::bsdf().with_roulette(hidden_roulette())),
-        ),
-        (
-            Box::new(PathTracer::nee()),
-            Box::new(PathTracer::nee().with_roulette(hidden_roulette())),
-        ),
-        (
-            Box::new(PathTracer::mis_power()),
-            Box::new(PathTracer::mis_power().with_roulette(hidden_roulette())),
-        ),
-        (
-            Box::new(ParticleTracer::connect()),
-            Box::new(ParticleTracer::connect().with_roulette(hidden_roulette())),
-        ),
-        (
-            Box::new(ParticleTracer::mis_power()),
-            Box::new(ParticleTracer::mis_power().with_roulette(hidden_roulette())),
-        ),
+    let paths = [
+        // Uniform directions: never the inline Lambertian (on both sides).
+        PathTracer::uniform(),
+        PathTracer::bsdf(),
+        // q = min(1, β) (a window of t = 1) from bounce 2.
+        PathTracer::bsdf().with_roulette(Some(RussianRoulette::new(2, ThroughputSurvival))),
+        PathTracer::nee(),
+        PathTracer::mis_balance(),
+        PathTracer::mis_power(),
     ];
+    let mut tracers: Vec<(Box<dyn Estimator>, Box<dyn Estimator>)> = Vec::new();
+    for t in paths {
+        let called = t.clone().with_roulette(hide_rule(&t.walk.roulette));
+        tracers.push((Box::new(t), Box::new(called)));
+    }
+    for t in [ParticleTracer::connect(), ParticleTracer::mis_power()] {
+        let called = t.clone().with_roulette(hide_rule(&t.walk.roulette));
+        tracers.push((Box::new(t), Box::new(called)));
+    }
     for (scene, sensor) in scenes {
         // The shortcut is taken in the scene as built, not in the hidden one.
         let hidden = hide(scene);
@@ -375,7 +357,10 @@ fn the_inline_lambertian_and_window_give_the_trait_objects_numbers() {
     assert!(BsdfSampling.draws_from_the_bsdf(Only) && !UniformProjected.draws_from_the_bsdf(Only));
     assert_eq!(RussianRoulette::default().rule.window(Only), Some(0.1));
     assert_eq!(ThroughputSurvival.window(Only), Some(1.0));
-    assert_eq!(HiddenRule(throughput().rule).window(Only), None);
+    assert_eq!(
+        HiddenRule(std::sync::Arc::new(ThroughputSurvival)).window(Only),
+        None
+    );
     let planted = crate::components::planted::PlantedBsdf {
         bsdf: crate::scene::bsdf::Lambertian::new(0.5).unwrap(),
         defect: crate::components::planted::BsdfDefect::ForwardAdjoint,
